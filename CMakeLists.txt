@@ -24,6 +24,9 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # -fno-math-errno lets sqrt vectorise without changing IEEE results (unlike -ffast-math).
 add_compile_options(-Wall -Wextra -fno-math-errno)
+# `omp simd` loops (DEM_SIMD in kernels/forces.hpp) vectorise in every build, Serial-only included.
+add_compile_options(-fopenmp-simd)
+add_compile_definitions(DEM_OPENMP_SIMD)
 
 file(GLOB DEM_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cpp)
 file(GLOB DEM_SRC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/src/*/*.cpp)

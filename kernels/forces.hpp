@@ -15,6 +15,15 @@
 
 namespace dem {
 
+/// Slots per work item of the pair pass (one `omp simd` loop each).
+constexpr index_t pair_chunk = 64;
+
+#if defined(_OPENMP) || defined(DEM_OPENMP_SIMD)
+#define DEM_SIMD _Pragma("omp simd")
+#else
+#define DEM_SIMD
+#endif
+
 template <class MemSpace>
 struct SlotForces {
   Kokkos::View<real* [3], MemSpace> f;   ///< force on i
@@ -31,7 +40,7 @@ struct SlotForces {
 
 /// Geometry and kinematics of the pair (i, j) as the laws see it. `ai`, `aj` are lever arms.
 template <class P>
-KOKKOS_INLINE_FUNCTION ContactState pairState(const P& p, const Domain& dom, index_t i, index_t j,
+KOKKOS_FORCEINLINE_FUNCTION ContactState pairState(const P& p, const Domain& dom, index_t i, index_t j,
                                               real dt, real& ai, real& aj) {
   const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
   const double xj[3] = {p.x(j, 0), p.x(j, 1), p.x(j, 2)};
@@ -69,21 +78,31 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
   const auto mt = mat;
   const auto h = hist;
   const auto of = out.f, oti = out.ti, otj = out.tj;
+  // Chunks of slots, each an `omp simd` loop: a plain RangePolicy lambda is not vectorised by
+  // gcc 12 with Kokkos 3.4 (../shared/PERFORMANCE.md), a chunked inner loop is. The body is the
+  // same per-slot code either way, so results do not depend on the chunking.
+  const index_t n_slots = cl.n_slots;
+  const index_t n_chunks = (n_slots + pair_chunk - 1) / pair_chunk;
   Kokkos::parallel_for(
-      "dem::Forces::pairs", Kokkos::RangePolicy<Exec>(0, cl.n_slots), KOKKOS_LAMBDA(const index_t s) {
-        const index_t i = first(s), j = second(s);
-        real ai, aj;
-        const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
-        typename Model::History hs;
-        if constexpr (Model::has_history) hs = h(s);
-        const int si = pt.species(i), sj = pt.species(j);
-        const ContactForce cf = model.evaluate(mt(si, sj), c, PairInfo{si, sj, pt.radius(i), pt.radius(j)}, hs);
-        if constexpr (Model::has_history) h(s) = hs;
-        const Vec3 F = cf.Ft - cf.Fn * c.n;
-        const Vec3 nxFt = cross(c.n, cf.Ft);
-        store3(of, s, F);
-        store3(oti, s, ai * nxFt);
-        store3(otj, s, aj * nxFt);
+      "dem::Forces::pairs", Kokkos::RangePolicy<Exec>(0, n_chunks), KOKKOS_LAMBDA(const index_t chunk) {
+        const index_t b = chunk * pair_chunk;
+        const index_t e = b + pair_chunk < n_slots ? b + pair_chunk : n_slots;
+        DEM_SIMD
+        for (index_t s = b; s < e; ++s) {
+          const index_t i = first(s), j = second(s);
+          real ai, aj;
+          const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
+          typename Model::History hs;
+          if constexpr (Model::has_history) hs = h(s);
+          const int si = pt.species(i), sj = pt.species(j);
+          const ContactForce cf = model.evaluate(mt(si, sj), c, PairInfo{si, sj, pt.radius(i), pt.radius(j)}, hs);
+          if constexpr (Model::has_history) h(s) = hs;
+          const Vec3 F = cf.Ft - cf.Fn * c.n;
+          const Vec3 nxFt = cross(c.n, cf.Ft);
+          store3(of, s, F);
+          store3(oti, s, ai * nxFt);
+          store3(otj, s, aj * nxFt);
+        }
       });
 }
 

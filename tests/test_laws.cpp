@@ -6,6 +6,7 @@
 
 #include <Kokkos_Core.hpp>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <type_traits>
 #include <vector>
@@ -554,3 +555,26 @@ TEST(Laws, LawsRunInsideKernels) {
 }
 
 }  // namespace
+
+// math::cbrtPositive (arithmetic-only cube root used by the Mindlin law so that the pair loop can
+// be vectorised) against libm's cbrt over the whole positive range, log-uniformly sampled, and at
+// the edges: 0, below the smallest normal (returns 0 by contract), exact cubes.
+TEST(Math, CbrtPositiveMatchesLibm) {
+  std::mt19937_64 rng(7);
+  const double lo_exp = sizeof(real) == 8 ? -300 : -36, hi_exp = sizeof(real) == 8 ? 300 : 36;
+  std::uniform_real_distribution<double> e(lo_exp, hi_exp);
+  double worst = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const real x = real(std::pow(10.0, e(rng)));
+    const real a = math::cbrtPositive(x), b = std::cbrt(x);
+    worst = std::max(worst, double(std::abs(a - b) / b));
+  }
+  // Three Halley steps from a < 4 % guess leave rounding only: a few ulp.
+  EXPECT_LT(worst, 8 * std::numeric_limits<real>::epsilon());
+  EXPECT_EQ(math::cbrtPositive(real(0)), real(0));
+  EXPECT_EQ(math::cbrtPositive(real(-1)), real(0));
+  EXPECT_EQ(math::cbrtPositive(std::numeric_limits<real>::denorm_min()), real(0));
+  EXPECT_NEAR(math::cbrtPositive(real(8)), real(2), 4 * std::numeric_limits<real>::epsilon());
+  EXPECT_NEAR(math::cbrtPositive(real(0.125)), real(0.5), 2 * std::numeric_limits<real>::epsilon());
+  EXPECT_NEAR(math::cbrtPositive(real(1)), real(1), 2 * std::numeric_limits<real>::epsilon());
+}

@@ -18,8 +18,12 @@ struct Domain {
     for (int k = 0; k < 3; ++k) {
       d[k] = b[k] - a[k];
       if (periodic[k]) {
-        const double L = hi[k] - lo[k];
-        d[k] -= L * math::floor(d[k] / L + 0.5);
+        // Positions are wrapped at every neighbour rebuild and move less than the skin between
+        // rebuilds, so one image shift suffices (no division); far images fall back to floor.
+        const double L = hi[k] - lo[k], h = 0.5 * L;
+        if (d[k] > h) d[k] -= L;
+        else if (d[k] < -h) d[k] += L;
+        if (d[k] > h || d[k] < -h) d[k] -= L * math::floor(d[k] / L + 0.5);
       }
     }
     return {real(d[0]), real(d[1]), real(d[2])};

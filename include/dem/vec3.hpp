@@ -14,7 +14,11 @@ KOKKOS_INLINE_FUNCTION Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y -
 KOKKOS_INLINE_FUNCTION Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
 KOKKOS_INLINE_FUNCTION Vec3 operator*(real s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
 KOKKOS_INLINE_FUNCTION Vec3 operator*(Vec3 a, real s) { return {s * a.x, s * a.y, s * a.z}; }
-KOKKOS_INLINE_FUNCTION Vec3 operator/(Vec3 a, real s) { return {a.x / s, a.y / s, a.z / s}; }
+/// One division and three multiplications (the reciprocal may differ from a.x / s in the last bit).
+KOKKOS_INLINE_FUNCTION Vec3 operator/(Vec3 a, real s) {
+  const real r = real(1) / s;
+  return {a.x * r, a.y * r, a.z * r};
+}
 KOKKOS_INLINE_FUNCTION Vec3& operator+=(Vec3& a, Vec3 b) { a.x += b.x; a.y += b.y; a.z += b.z; return a; }
 KOKKOS_INLINE_FUNCTION Vec3& operator-=(Vec3& a, Vec3 b) { a.x -= b.x; a.y -= b.y; a.z -= b.z; return a; }
 KOKKOS_INLINE_FUNCTION real dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }

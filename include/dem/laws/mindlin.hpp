@@ -50,7 +50,7 @@ struct MindlinTangential {
   };
 
   /// Tangential force on i [N]; Fn is the current normal force (only Fn > 0 carries friction).
-  KOKKOS_INLINE_FUNCTION Vec3 force(const PairMaterial& m, const ContactState& c, real Fn,
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 force(const PairMaterial& m, const ContactState& c, real Fn,
                                     History& h) const {
     const real muN = m.mu * Fn;
     if (!(muN > real(0)) || !(c.overlap > real(0))) {
@@ -93,8 +93,9 @@ struct MindlinTangential {
     const real D = muN - d * Fs;  // in [0, 2 mu Fn]
     real T_new = T;
     if (D > real(0)) {
-      const real u0 = math::clamp(real(1) - d * (T - Fs) / D, real(0), real(1));
-      const real w = math::max(math::cbrt(u0 * u0) - real(2) / real(3) * k0 * math::abs(s_e) / D,
+      const real iD = real(1) / D;
+      const real u0 = math::clamp(real(1) - d * (T - Fs) * iD, real(0), real(1));
+      const real w = math::max(math::cbrtPositive(u0 * u0) - real(2) / real(3) * k0 * math::abs(s_e) * iD,
                                real(0));
       T_new = T + d * D * (u0 - math::pow32(w));
     }

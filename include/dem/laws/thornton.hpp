@@ -41,7 +41,7 @@ struct ThorntonNormal {
   };
 
   /// Normal force magnitude on i along -n [N]; updates `h`.
-  KOKKOS_INLINE_FUNCTION real force(const PairMaterial& m, const ContactState& c, History& h) const {
+  KOKKOS_FORCEINLINE_FUNCTION real force(const PairMaterial& m, const ContactState& c, History& h) const {
     const real alpha = c.overlap;
     if (!(alpha > real(0))) {  // out of contact: contact ended, plastic state cleared
       h = History{real(0), real(0), real(0), real(0)};
