@@ -38,7 +38,7 @@ struct ContactState {
 
 /// An empty history for laws that keep none.
 struct NoHistory {
-  KOKKOS_INLINE_FUNCTION void flip() {}
+  KOKKOS_FORCEINLINE_FUNCTION void flip() {}
 };
 
 }  // namespace dem

@@ -10,10 +10,10 @@ struct Domain {
   double hi[3] = {1, 1, 1};
   bool periodic[3] = {false, false, false};
 
-  KOKKOS_INLINE_FUNCTION double length(int d) const { return hi[d] - lo[d]; }
+  KOKKOS_FORCEINLINE_FUNCTION double length(int d) const { return hi[d] - lo[d]; }
 
   /// Minimum-image separation vector b - a.
-  KOKKOS_INLINE_FUNCTION Vec3 separation(const double a[3], const double b[3]) const {
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 separation(const double a[3], const double b[3]) const {
     double d[3];
     for (int k = 0; k < 3; ++k) {
       d[k] = b[k] - a[k];
@@ -30,7 +30,7 @@ struct Domain {
   }
 
   /// Wrap a coordinate into [lo, hi) along periodic axes.
-  KOKKOS_INLINE_FUNCTION double wrap(int k, double xk) const {
+  KOKKOS_FORCEINLINE_FUNCTION double wrap(int k, double xk) const {
     if (!periodic[k]) return xk;
     const double L = hi[k] - lo[k];
     double r = xk - L * math::floor((xk - lo[k]) / L);

@@ -13,20 +13,20 @@ namespace km = ::Kokkos;
 namespace km = ::Kokkos::Experimental;
 #endif
 
-template <class T> KOKKOS_INLINE_FUNCTION T sqrt(T x) { return km::sqrt(x); }
-template <class T> KOKKOS_INLINE_FUNCTION T cbrt(T x) { return km::cbrt(x); }
-template <class T> KOKKOS_INLINE_FUNCTION T pow(T x, T y) { return km::pow(x, y); }
-template <class T> KOKKOS_INLINE_FUNCTION T exp(T x) { return km::exp(x); }
-template <class T> KOKKOS_INLINE_FUNCTION T log(T x) { return km::log(x); }
-template <class T> KOKKOS_INLINE_FUNCTION T abs(T x) { return x < T(0) ? -x : x; }
-template <class T> KOKKOS_INLINE_FUNCTION T min(T a, T b) { return a < b ? a : b; }
-template <class T> KOKKOS_INLINE_FUNCTION T max(T a, T b) { return a > b ? a : b; }
-template <class T> KOKKOS_INLINE_FUNCTION T clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
-template <class T> KOKKOS_INLINE_FUNCTION bool isfinite(T x) { return km::isfinite(x); }
-template <class T> KOKKOS_INLINE_FUNCTION T sq(T x) { return x * x; }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T sqrt(T x) { return km::sqrt(x); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T cbrt(T x) { return km::cbrt(x); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T pow(T x, T y) { return km::pow(x, y); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T exp(T x) { return km::exp(x); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T log(T x) { return km::log(x); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T abs(T x) { return x < T(0) ? -x : x; }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T min(T a, T b) { return a < b ? a : b; }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T max(T a, T b) { return a > b ? a : b; }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION bool isfinite(T x) { return km::isfinite(x); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T sq(T x) { return x * x; }
 /// x^{3/2} for x >= 0 (returns 0 for x <= 0).
-template <class T> KOKKOS_INLINE_FUNCTION T pow32(T x) { return x > T(0) ? x * km::sqrt(x) : T(0); }
-template <class T> KOKKOS_INLINE_FUNCTION T floor(T x) { return km::floor(x); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T pow32(T x) { return x > T(0) ? x * km::sqrt(x) : T(0); }
+template <class T> KOKKOS_FORCEINLINE_FUNCTION T floor(T x) { return km::floor(x); }
 
 /// Cube root of x >= 0 in plain arithmetic (no libm call), so that a loop using it can be
 /// vectorised: an exponent-bit first guess (relative error < 4 %) refined by three Halley steps
@@ -36,7 +36,7 @@ template <class T> KOKKOS_INLINE_FUNCTION T floor(T x) { return km::floor(x); }
 /// (tests/test_laws.cpp). Returns 0 for x <= 0 and for x below the smallest normal number; valid
 /// up to 1e307 (2 y^3 must not overflow).
 template <class T>
-KOKKOS_INLINE_FUNCTION T cbrtPositive(T x) {
+KOKKOS_FORCEINLINE_FUNCTION T cbrtPositive(T x) {
   static_assert(sizeof(T) == 8 || sizeof(T) == 4, "float or double");
   using U = std::conditional_t<sizeof(T) == 8, unsigned long long, unsigned int>;
   constexpr U magic = sizeof(T) == 8 ? U(0x2a9f7893782da1ceULL) : U(0x2a5137a0u);

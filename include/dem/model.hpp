@@ -15,29 +15,29 @@ template <class A, class B, bool AEmpty = std::is_empty_v<A>, bool BEmpty = std:
 struct JoinHistory {
   A a;
   B b;
-  KOKKOS_INLINE_FUNCTION A& first() { return a; }
-  KOKKOS_INLINE_FUNCTION B& second() { return b; }
-  KOKKOS_INLINE_FUNCTION void flip() { a.flip(); b.flip(); }
+  KOKKOS_FORCEINLINE_FUNCTION A& first() { return a; }
+  KOKKOS_FORCEINLINE_FUNCTION B& second() { return b; }
+  KOKKOS_FORCEINLINE_FUNCTION void flip() { a.flip(); b.flip(); }
 };
 template <class A, class B>
 struct JoinHistory<A, B, true, false> {
   B b;
-  KOKKOS_INLINE_FUNCTION A first() { return A{}; }
-  KOKKOS_INLINE_FUNCTION B& second() { return b; }
-  KOKKOS_INLINE_FUNCTION void flip() { b.flip(); }
+  KOKKOS_FORCEINLINE_FUNCTION A first() { return A{}; }
+  KOKKOS_FORCEINLINE_FUNCTION B& second() { return b; }
+  KOKKOS_FORCEINLINE_FUNCTION void flip() { b.flip(); }
 };
 template <class A, class B>
 struct JoinHistory<A, B, false, true> {
   A a;
-  KOKKOS_INLINE_FUNCTION A& first() { return a; }
-  KOKKOS_INLINE_FUNCTION B second() { return B{}; }
-  KOKKOS_INLINE_FUNCTION void flip() { a.flip(); }
+  KOKKOS_FORCEINLINE_FUNCTION A& first() { return a; }
+  KOKKOS_FORCEINLINE_FUNCTION B second() { return B{}; }
+  KOKKOS_FORCEINLINE_FUNCTION void flip() { a.flip(); }
 };
 template <class A, class B>
 struct JoinHistory<A, B, true, true> {
-  KOKKOS_INLINE_FUNCTION A first() { return A{}; }
-  KOKKOS_INLINE_FUNCTION B second() { return B{}; }
-  KOKKOS_INLINE_FUNCTION void flip() {}
+  KOKKOS_FORCEINLINE_FUNCTION A first() { return A{}; }
+  KOKKOS_FORCEINLINE_FUNCTION B second() { return B{}; }
+  KOKKOS_FORCEINLINE_FUNCTION void flip() {}
 };
 
 /// Force of a contact on particle i: normal magnitude along -n plus a tangential vector.
@@ -57,10 +57,10 @@ template <class... Parts>
 struct CohesionList {
   using History = NoHistory;
   static constexpr bool empty = true;
-  KOKKOS_INLINE_FUNCTION ContactForce force(const PairInfo&, const ContactState&, History&) const {
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce force(const PairInfo&, const ContactState&, History&) const {
     return {real(0), zero3()};
   }
-  KOKKOS_INLINE_FUNCTION real range(const PairInfo&) const { return real(0); }
+  KOKKOS_FORCEINLINE_FUNCTION real range(const PairInfo&) const { return real(0); }
   static std::string names() { return ""; }
 };
 
@@ -71,7 +71,7 @@ struct CohesionList<Head, Rest...> {
   Head head;
   CohesionList<Rest...> rest;
 
-  KOKKOS_INLINE_FUNCTION ContactForce force(const PairInfo& p, const ContactState& c, History& h) const {
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce force(const PairInfo& p, const ContactState& c, History& h) const {
     auto hh = h.first();
     auto hr = h.second();
     const ContactForce a = head.force(p.si, p.sj, p.Ri, p.Rj, c, hh);
@@ -80,7 +80,7 @@ struct CohesionList<Head, Rest...> {
     if constexpr (!std::is_empty_v<typename CohesionList<Rest...>::History>) h.second() = hr;
     return {a.Fn + b.Fn, a.Ft + b.Ft};
   }
-  KOKKOS_INLINE_FUNCTION real range(const PairInfo& p) const {
+  KOKKOS_FORCEINLINE_FUNCTION real range(const PairInfo& p) const {
     const real a = head.range(p.si, p.sj, p.Ri, p.Rj), b = rest.range(p);
     return a > b ? a : b;
   }
@@ -130,7 +130,7 @@ struct Model {
   cohesion_list cohesion;
 
   /// Evaluate the contact; `h` is this slot's history, updated in place.
-  KOKKOS_INLINE_FUNCTION ContactForce evaluate(const PairMaterial& mat, const ContactState& c,
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce evaluate(const PairMaterial& mat, const ContactState& c,
                                                const PairInfo& pair, History& h) const {
     auto hd = h.first();
     auto hn = hd.first();
@@ -155,7 +155,7 @@ struct Model {
   }
 
   /// Largest surface gap at which any part acts for this pair (0 for a dry model).
-  KOKKOS_INLINE_FUNCTION real range(const PairInfo& p) const {
+  KOKKOS_FORCEINLINE_FUNCTION real range(const PairInfo& p) const {
     real r = cohesion.range(p);
     if constexpr (HasRange<Normal>::value) {
       const real a = normal.range(p.si, p.sj, p.Ri, p.Rj);
@@ -174,7 +174,7 @@ struct Model {
 struct NoTangential {
   using History = NoHistory;
   static constexpr const char* name = "frictionless";
-  KOKKOS_INLINE_FUNCTION Vec3 force(const PairMaterial&, const ContactState&, real, History&) const {
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 force(const PairMaterial&, const ContactState&, real, History&) const {
     return zero3();
   }
 };

@@ -46,11 +46,11 @@ struct Particles {
 
 /// Load a row of a [n][3] View as a Vec3 (device-callable).
 template <class V>
-KOKKOS_INLINE_FUNCTION Vec3 load3(const V& view, index_t i) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 load3(const V& view, index_t i) {
   return {real(view(i, 0)), real(view(i, 1)), real(view(i, 2))};
 }
 template <class V>
-KOKKOS_INLINE_FUNCTION void store3(const V& view, index_t i, Vec3 a) {
+KOKKOS_FORCEINLINE_FUNCTION void store3(const V& view, index_t i, Vec3 a) {
   view(i, 0) = a.x;
   view(i, 1) = a.y;
   view(i, 2) = a.z;

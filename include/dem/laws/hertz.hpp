@@ -8,7 +8,7 @@
 namespace dem {
 
 /// Hertz normal stiffness k_n = (4/3) E* sqrt(R*) (eq. 4.5) [N/m^{3/2}].
-KOKKOS_INLINE_FUNCTION real hertzStiffness(real E_star, real R_star) {
+KOKKOS_FORCEINLINE_FUNCTION real hertzStiffness(real E_star, real R_star) {
   return real(4) / real(3) * E_star * math::sqrt(R_star);
 }
 
@@ -17,7 +17,7 @@ struct HertzNormal {
   static constexpr const char* name = "hertz";
 
   /// Normal force magnitude on i along -n [N] (eq. 4.4).
-  KOKKOS_INLINE_FUNCTION real force(const PairMaterial& m, const ContactState& c, History&) const {
+  KOKKOS_FORCEINLINE_FUNCTION real force(const PairMaterial& m, const ContactState& c, History&) const {
     if (!(c.overlap > real(0))) return real(0);
     return hertzStiffness(m.E_star, c.R_star) * math::pow32(c.overlap);
   }

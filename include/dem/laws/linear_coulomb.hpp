@@ -16,7 +16,7 @@ namespace detail {
 
 /// Stored tangential force rotated onto the plane normal to n, magnitude kept (the contact plane
 /// turns with the pair). Zero if F is zero or parallel to n.
-KOKKOS_INLINE_FUNCTION Vec3 rotateOntoPlane(Vec3 F, Vec3 n) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateOntoPlane(Vec3 F, Vec3 n) {
   const real T2 = norm2(F);
   if (!(T2 > real(0))) return zero3();
   const Vec3 P = tangential(F, n);
@@ -26,7 +26,7 @@ KOKKOS_INLINE_FUNCTION Vec3 rotateOntoPlane(Vec3 F, Vec3 n) {
 }
 
 /// Unit vector along v, robust to over/underflow of |v|^2; zero for v = 0.
-KOKKOS_INLINE_FUNCTION Vec3 safeUnit(Vec3 v) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 safeUnit(Vec3 v) {
   const real s = math::max(math::abs(v.x), math::max(math::abs(v.y), math::abs(v.z)));
   if (!(s > real(0)) || !math::isfinite(s)) return zero3();
   const Vec3 w = v / s;
@@ -34,7 +34,7 @@ KOKKOS_INLINE_FUNCTION Vec3 safeUnit(Vec3 v) {
 }
 
 /// |v| without overflow or underflow of |v|^2 (the scaled path only runs for extreme values).
-KOKKOS_INLINE_FUNCTION real safeNorm(Vec3 v) {
+KOKKOS_FORCEINLINE_FUNCTION real safeNorm(Vec3 v) {
   constexpr real lo = sizeof(real) == 8 ? real(1e-280) : real(1e-34);
   constexpr real hi = sizeof(real) == 8 ? real(1e280) : real(1e34);
   const real n2 = norm2(v);
@@ -46,7 +46,7 @@ KOKKOS_INLINE_FUNCTION real safeNorm(Vec3 v) {
 
 /// Coulomb truncation |F| <= muN keeping F's direction. If |F| overflowed (absurd slip
 /// increments) the contact slides: F = -muN ds/|ds|.
-KOKKOS_INLINE_FUNCTION Vec3 coulombCap(Vec3 F, real muN, Vec3 ds) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 coulombCap(Vec3 F, real muN, Vec3 ds) {
   const real T = safeNorm(F);
   if (T <= muN) return F;
   if (math::isfinite(T)) return (F / T) * muN;  // (muN/T alone may underflow)
@@ -54,7 +54,7 @@ KOKKOS_INLINE_FUNCTION Vec3 coulombCap(Vec3 F, real muN, Vec3 ds) {
 }
 
 /// Mindlin's initial tangential stiffness k_t0 = 8 G* sqrt(R* alpha) [N/m].
-KOKKOS_INLINE_FUNCTION real mindlinStiffness(real G_star, real R_star, real alpha) {
+KOKKOS_FORCEINLINE_FUNCTION real mindlinStiffness(real G_star, real R_star, real alpha) {
   return real(8) * G_star * math::sqrt(math::max(R_star * alpha, real(0)));
 }
 
@@ -65,11 +65,11 @@ struct LinearCoulombTangential {
 
   struct History {
     Vec3 Ft;  ///< tangential force on i [N]
-    KOKKOS_INLINE_FUNCTION void flip() { Ft = -Ft; }
+    KOKKOS_FORCEINLINE_FUNCTION void flip() { Ft = -Ft; }
   };
 
   /// Tangential force on i [N]; Fn is the current normal force (only Fn > 0 carries friction).
-  KOKKOS_INLINE_FUNCTION Vec3 force(const PairMaterial& m, const ContactState& c, real Fn,
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 force(const PairMaterial& m, const ContactState& c, real Fn,
                                     History& h) const {
     const real muN = m.mu * Fn;
     if (!(muN > real(0)) || !(c.overlap > real(0))) {

@@ -46,7 +46,7 @@ struct MindlinTangential {
     real dir;      ///< +1 loading, -1 unloading, 0 no contact yet
     /// i <-> j: the force on the new i is -Ft. F* and dir are relative to Ft's own direction and
     /// so are unchanged.
-    KOKKOS_INLINE_FUNCTION void flip() { Ft = -Ft; }
+    KOKKOS_FORCEINLINE_FUNCTION void flip() { Ft = -Ft; }
   };
 
   /// Tangential force on i [N]; Fn is the current normal force (only Fn > 0 carries friction).

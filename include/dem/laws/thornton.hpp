@@ -24,7 +24,7 @@
 namespace dem {
 
 /// Thornton's yield overlap alpha_y = (pi p_y / (2 E*))^2 R* [m].
-KOKKOS_INLINE_FUNCTION real thorntonYieldOverlap(real E_star, real R_star, real p_y) {
+KOKKOS_FORCEINLINE_FUNCTION real thorntonYieldOverlap(real E_star, real R_star, real p_y) {
   return math::sq(real(math::pi) * p_y / (real(2) * E_star)) * R_star;
 }
 
@@ -37,7 +37,7 @@ struct ThorntonNormal {
     real F_max;      ///< force at alpha_max [N]
     real R_p;        ///< unloading radius (eq. 4.10) [m]; R* while the contact has not yielded
     real alpha_p;    ///< plastic overlap: unloading curve reaches F = 0 there [m]
-    KOKKOS_INLINE_FUNCTION void flip() {}
+    KOKKOS_FORCEINLINE_FUNCTION void flip() {}
   };
 
   /// Normal force magnitude on i along -n [N]; updates `h`.
