@@ -54,12 +54,63 @@ struct HostState {
     s.id = reinterpret_cast<const std::int64_t*>(gid.data());
     return s;
   }
-  double kineticEnergy() const {
+  KineticEnergy kinetic() const {
     std::vector<real> I(static_cast<size_t>(n()));
     for (index_t i = 0; i < n(); ++i) I[size_t(i)] = real(sphereInertia(mass(i), radius(i)));
-    return dem::kineticEnergy(size_t(n()), mass.data(), I.data(), v.data(), w.data()).total();
+    return dem::kineticEnergy(size_t(n()), mass.data(), I.data(), v.data(), w.data());
+  }
+  double kineticEnergy() const { return kinetic().total(); }
+
+  /// The state as a LAMMPS data file (`final.data`; see writeFinalData).
+  void writeData(const std::string& path, const SceneSetup& su, int n_species, const std::string& title) const {
+    FinalState st;
+    st.n = int(n());
+    st.x = x.data();
+    st.species = species.data();
+    st.v.assign(v.data(), v.data() + 3 * size_t(n()));
+    st.w.assign(w.data(), w.data() + 3 * size_t(n()));
+    st.radius.assign(radius.data(), radius.data() + size_t(n()));
+    st.gid.resize(size_t(n()));
+    for (index_t i = 0; i < n(); ++i) st.gid[size_t(i)] = (long long)(gid(i));
+    writeFinalData(path, st, su, n_species, title);
   }
 };
+
+/// Wall time of the stepping itself: sim.step() calls only (in-loop output excluded), fenced.
+class StepTimer {
+ public:
+  template <class Sim>
+  void step(Sim& sim) {
+    const auto a = std::chrono::steady_clock::now();
+    sim.step();
+    Kokkos::fence();
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    ++steps_;
+  }
+  double seconds() const { return seconds_; }
+  long steps() const { return steps_; }
+
+ private:
+  double seconds_ = 0;
+  long steps_ = 0;
+};
+
+/// summary.json "timing": the steps this process ran, the stepping loop's wall time and rates.
+inline nlohmann::json timingJson(const StepTimer& t, index_t n, int threads, const char* backend) {
+  const double ps = double(n) * double(t.steps());
+  return {{"steps", t.steps()},
+          {"loop_seconds", t.seconds()},
+          {"particle_steps_per_second", t.seconds() > 0 ? ps / t.seconds() : 0.0},
+          {"ns_per_particle_step", ps > 0 ? 1e9 * t.seconds() / ps : 0.0},
+          {"threads", threads},
+          {"backend", backend}};
+}
+
+inline std::string finalTitle(const Scene& scene, long step, double time) {
+  char b[96];
+  std::snprintf(b, sizeof b, ", step %ld, t = %.17g s", step, time);
+  return "final state of " + scene.source + b;
+}
 
 /// Progress lines on stderr: steps/s, simulated time, ETA.
 class Progress {
@@ -193,6 +244,8 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
   j["max_overlap"] = max_overlap;
   j["max_normal_force"] = max_force;
   j["wall_seconds"] = prog.elapsed();
+  hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
+  j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"final_data", "final.data"}};
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] impact done: e_n = %.4f, contact %.3g s, max overlap %.3g m -> %s/summary.json\n",
@@ -254,12 +307,13 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   Progress prog(total, opt.progress_seconds, opt.quiet);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] tumbler: %d particles, dt = %.3g s (%.2f of Rayleigh, %.1f steps per collision), %ld steps, %s, %s\n",
-                 int(hs.n()), dt, scene.run.dt_fraction, su.timestep.steps_per_collision, total, Model::name().c_str(),
+                 int(hs.n()), dt, su.timestep.fraction, su.timestep.steps_per_collision, total, Model::name().c_str(),
                  backendName(opt.backend));
   double last_snap_time = 0;
+  StepTimer timer;
   for (long s = sim.stepCount() + 1; s <= total; ++s) {
     try {
-      sim.step();
+      timer.step(sim);
     } catch (const GuardError& e) {
       char msg[256];
       std::snprintf(msg, sizeof msg, " The last good snapshot (t = %.6g s) is #%d in %s.", last_snap_time,
@@ -314,11 +368,16 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   j["initial_intensity_of_segregation"] = is_curve.empty() ? 0.0 : is_curve.front().second;
   j["dynamic_angle_of_repose_deg"] = last_angle;
   j["final_contacts"] = sim.contactCount();
-  j["final_kinetic_energy"] = hs.kineticEnergy();
+  j["final_listed_pairs"] = sim.contacts().n_slots;
+  const KineticEnergy ke = hs.kinetic();
+  j["kinetic_energy"] = {{"translational", ke.translational}, {"rotational", ke.rotational}};
+  j["final_kinetic_energy"] = ke.total();
   j["wall_seconds"] = wall;
   j["particle_steps_per_second"] = double(hs.n()) * double(sim.stepCount()) / std::max(wall, 1e-9);
+  j["timing"] = timingJson(timer, hs.n(), int(Exec().concurrency()), backendName(opt.backend));
+  hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
-                {"image", "drum.png"}, {"segregation_plot", "segregation.png"}};
+                {"image", "drum.png"}, {"segregation_plot", "segregation.png"}, {"final_data", "final.data"}};
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] done in %.1f s (%.3g particle-steps/s): IS %.3f -> %.3f; outputs in %s/\n", wall,
@@ -326,10 +385,121 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
                  opt.out_dir.c_str());
 }
 
+/// kind = "box": particles from a LAMMPS data file, box.steps steps, series of kinetic energy
+/// and contacts, snapshots every run.snapshot_interval, checkpoints like the tumbler.
+template <class Exec, class Model>
+void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
+  using Sim = Simulation<Exec, Model>;
+  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene));
+  SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
+  HostState<Sim> hs(sim.particles());
+  CsvWriter series(opt.out_dir + "/series.csv", {"time", "kinetic_energy", "contacts"});
+  auto row = [&]() { series.row({sim.time(), hs.kineticEnergy(), double(sim.contactCount())}); };
+  const std::string ckpt_path = opt.out_dir + "/checkpoint.h5";
+  auto checkpoint = [&]() {
+    Checkpoint c;
+    sim.save(c);
+    c.scene_text = scene.text;
+    writeCheckpoint(ckpt_path, c);
+  };
+  if (!opt.resume.empty()) {
+    sim.restore(readCheckpoint(opt.resume));
+    if (!opt.quiet)
+      std::fprintf(stderr, "[dem] resumed from %s at step %ld (t = %.6g s)\n", opt.resume.c_str(), sim.stepCount(),
+                   sim.time());
+  }
+  hs.pull(sim.particles());
+  row();
+  writer.write(hs.snapshot(sim.time(), sim.stepCount()));
+  const double dt = sim.dt();
+  const long total = long(su.steps);
+  const long ckpt_every =
+      scene.run.checkpoint_interval > 0 ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / dt))) : 0;
+  const long snap_every =
+      scene.run.snapshot_interval > 0 ? std::max(1L, long(std::llround(scene.run.snapshot_interval / dt))) : total;
+  const long series_every = scene.run.series_interval > 0
+                                ? std::max(1L, long(std::llround(scene.run.series_interval / dt)))
+                                : std::max(1L, total / 100);
+  Progress prog(total, opt.progress_seconds, opt.quiet);
+  if (!opt.quiet)
+    std::fprintf(stderr,
+                 "[dem] box: %d particles from %s, periodic %c%c%c, dt = %.3g s (%.3g of Rayleigh, %.1f steps per "
+                 "collision), %ld steps, %s, %s\n",
+                 int(hs.n()), scene.initial.lammps_data.c_str(), scene.box.periodic[0] ? 'x' : '-',
+                 scene.box.periodic[1] ? 'y' : '-', scene.box.periodic[2] ? 'z' : '-', dt, su.timestep.fraction,
+                 su.timestep.steps_per_collision, total, Model::name().c_str(), backendName(opt.backend));
+  double last_snap_time = sim.time();
+  StepTimer timer;
+  for (long s = sim.stepCount() + 1; s <= total; ++s) {
+    try {
+      timer.step(sim);
+    } catch (const GuardError& e) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg, " The last good snapshot (t = %.6g s) is #%d in %s.", last_snap_time,
+                    writer.count() - 1, writer.indexPath().c_str());
+      throw GuardError(e.what() + std::string(msg));
+    }
+    const bool snap = s % snap_every == 0 || s == total;
+    const bool ser = s % series_every == 0 || s == total;
+    if (snap || ser) {
+      hs.pull(sim.particles());
+      if (ser) row();
+      if (snap) {
+        writer.write(hs.snapshot(sim.time(), sim.stepCount()));
+        last_snap_time = sim.time();
+      }
+    }
+    if (ckpt_every > 0 && s % ckpt_every == 0) checkpoint();
+    if (stopRequested()) {
+      checkpoint();
+      throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s) +
+                        "; checkpoint written to " + ckpt_path + "; continue with: dem run --resume " + ckpt_path +
+                        " --out NEWDIR");
+    }
+    prog.update(s, sim.time());
+  }
+  hs.pull(sim.particles());
+  const double wall = prog.elapsed();
+  const KineticEnergy ke = hs.kinetic();
+  nlohmann::json j;
+  j["scene"] = scene.source;
+  j["kind"] = "box";
+  j["lammps_data"] = scene.initial.lammps_data;
+  j["backend"] = backendName(opt.backend);
+  j["threads"] = Exec().concurrency();
+  j["model"] = Model::name();
+  j["particles"] = hs.n();
+  j["periodic"] = scene.box.periodic;
+  j["box"] = {{"lo", {su.domain.lo[0], su.domain.lo[1], su.domain.lo[2]}},
+              {"hi", {su.domain.hi[0], su.domain.hi[1], su.domain.hi[2]}}};
+  j["dt"] = dt;
+  j["dt_rayleigh"] = su.timestep.rayleigh;
+  j["dt_fraction"] = su.timestep.fraction;
+  j["steps_per_collision"] = su.timestep.steps_per_collision;
+  j["steps"] = sim.stepCount();
+  j["simulated_time"] = sim.time();
+  j["neighbour_rebuilds"] = sim.rebuilds();
+  j["final_contacts"] = sim.contactCount();
+  j["final_listed_pairs"] = sim.contacts().n_slots;
+  j["kinetic_energy"] = {{"translational", ke.translational}, {"rotational", ke.rotational}};
+  j["final_kinetic_energy"] = ke.total();
+  j["wall_seconds"] = wall;
+  j["timing"] = timingJson(timer, hs.n(), int(Exec().concurrency()), backendName(opt.backend));
+  hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
+  j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
+                {"final_data", "final.data"}};
+  writeJsonAtomic(opt.out_dir + "/summary.json", j);
+  if (!opt.quiet)
+    std::fprintf(stderr, "[dem] box done: %ld steps in %.3g s of stepping (%.3g particle-steps/s, %.3g ns per particle-step); outputs in %s/\n",
+                 timer.steps(), timer.seconds(), double(j["timing"]["particle_steps_per_second"]),
+                 double(j["timing"]["ns_per_particle_step"]), opt.out_dir.c_str());
+}
+
 /// Run `scene` with the (Exec, Model) instantiation.
 template <class Exec, class Model>
 void runWith(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   if (scene.kind == SceneKind::Impact) runImpact<Exec, Model>(scene, su, opt);
+  else if (scene.kind == SceneKind::Box) runBox<Exec, Model>(scene, su, opt);
   else runTumbler<Exec, Model>(scene, su, opt);
 }
 

@@ -5,6 +5,8 @@
 
 #include <toml++/toml.h>
 
+#include "io/lammps_data.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,8 +27,8 @@ using Keys = std::vector<std::string>;
 // The schema: allowed keys per table. Parser and --set both use these lists.
 const Keys kTopKeys = {"kind",    "run",         "species",       "wall",    "model",   "tumbler",
                        "impact",  "capillary",   "lubrication",   "van_der_waals", "coulomb",
-                       "adhesion"};
-const Keys kRunKeys = {"dt_fraction", "max_impact_speed", "duration", "snapshot_interval",
+                       "adhesion", "box",     "initial"};
+const Keys kRunKeys = {"dt_fraction", "dt", "max_impact_speed", "duration", "snapshot_interval",
                        "series_interval", "skin", "reorder_every", "seed", "gravity",
                        "png_each_snapshot", "checkpoint_interval"};
 const Keys kSpeciesKeys = {"name", "radius", "density", "youngs_modulus", "poisson_ratio",
@@ -46,6 +48,8 @@ const Keys kAdhesionKeys = {"damping"};
 const Keys kTumblerKeys = {"diameter", "depth", "fill_fraction", "rpm", "revolutions", "initial",
                            "segregation_cells"};
 const Keys kImpactKeys = {"target", "speed", "angle_deg", "spin", "species", "target_species"};
+const Keys kBoxKeys = {"periodic", "lo", "hi", "steps"};
+const Keys kInitialKeys = {"lammps_data"};
 
 const Keys* tableKeys(const std::string& table) {
   if (table == "run") return &kRunKeys;
@@ -59,6 +63,8 @@ const Keys* tableKeys(const std::string& table) {
   if (table == "van_der_waals") return &kVdwKeys;
   if (table == "coulomb") return &kCoulombKeys;
   if (table == "adhesion") return &kAdhesionKeys;
+  if (table == "box") return &kBoxKeys;
+  if (table == "initial") return &kInitialKeys;
   return nullptr;
 }
 
@@ -349,8 +355,10 @@ void validateSpecies(Scene& s, const toml::table& root, const Reader& top) {
     sp.name = r.string("name");
     for (const auto& other : s.species)
       if (other.name == sp.name) r.reject("name", "species names must be unique");
-    sp.radius = r.real("radius", kPositive, "m");
-    sp.density = r.real("density", kPositive, "kg/m^3");
+    // With [initial] lammps_data the atoms carry their own radius and density (the file wins).
+    const std::optional<double> file_default = s.data ? std::optional<double>(0.0) : std::nullopt;
+    sp.radius = r.real("radius", kPositive, "m", file_default);
+    sp.density = r.real("density", kPositive, "kg/m^3", file_default);
     sp.youngs_modulus = r.real("youngs_modulus", kPositive, "Pa");
     sp.poisson_ratio = r.real("poisson_ratio", interval(0, false, 0.5, true), "");
     sp.friction = r.real("friction", kNonNegative, "");
@@ -372,7 +380,8 @@ void validateTumbler(Scene& s, const toml::table* t, const Reader& top) {
   TumblerSpec& tu = s.tumbler;
   tu.diameter = r.real("diameter", kPositive, "m");
   tu.depth = r.real("depth", kPositive, "m");
-  tu.fill_fraction = r.real("fill_fraction", interval(0, true, 0.9, false), "");
+  tu.fill_fraction = r.real("fill_fraction", interval(0, true, 0.9, false), "",
+                            s.data ? std::optional<double>(0.0) : std::nullopt);  // unused with a data file
   tu.rpm = r.real("rpm", kPositive, "rev/min");
   tu.revolutions = r.real("revolutions", kPositive, "rev");
   tu.initial = r.choice("initial", {"segregated", "mixed"}, 0) == 0 ? "segregated" : "mixed";
@@ -394,7 +403,7 @@ void validateTumbler(Scene& s, const toml::table* t, const Reader& top) {
     sum += sp.fraction;
     dmax = std::max(dmax, 2 * sp.radius);
   }
-  if (std::abs(sum - 1.0) > 1e-9) {
+  if (!s.data && std::abs(sum - 1.0) > 1e-9) {
     const std::string last = "species." + std::to_string(s.species.size() - 1);
     if (!top.find("species")->as_array()->back().as_table()->get("fraction"))
       top.fail(last + ".fraction", "required key is missing: species fractions must sum to 1 (within 1e-9)");
@@ -525,18 +534,104 @@ void validateCohesion(Scene& s, const toml::table& root, const Reader& top) {
   }
 }
 
+/// [initial]: read the data file (its path is already absolute, see resolveDataPath). Errors
+/// in the file keep its own "<data file>:<line>: ..." and are prefixed with the scene key.
+void readInitial(Scene& s, const toml::table& root, const Reader& top) {
+  const toml::table* t = subTable(top, root, "initial", false, "");
+  if (!t) return;
+  if (s.kind == SceneKind::Impact)
+    top.fail("initial", "table [initial] is not allowed when kind = \"impact\" (impacts place their own "
+                        "one or two spheres); allowed with kind = \"tumbler\" or \"box\"");
+  Reader r(s.source, t, "initial");
+  r.onlyKeys(kInitialKeys);
+  s.initial.lammps_data = r.string("lammps_data");
+  try {
+    s.data = std::make_shared<const LammpsData>(readLammpsData(s.initial.lammps_data));
+  } catch (const SceneError& e) {
+    r.fail("lammps_data", std::string("LAMMPS data file refused: ") + e.what());
+  }
+}
+
+/// Atom type t is species t-1; the species' radius and density become the largest radius and
+/// the mean density of its atoms (used for cell sizes, geometry checks and cohesion tables; the
+/// atoms keep their own). A species without atoms keeps its keys, or takes the file's largest
+/// radius and mean density when they are absent.
+void applyData(Scene& s, const Reader& top) {
+  const LammpsData& d = *s.data;
+  const std::size_t ns = s.species.size();
+  Reader ini(s.source, top.find("initial")->as_table(), "initial");
+  std::vector<double> rmax(ns, 0.0), rho_sum(ns, 0.0);
+  std::vector<std::size_t> count(ns, 0);
+  double rmax_all = 0, rho_all = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (std::size_t(d.type[i]) > ns)
+      ini.reject("lammps_data", "atom id " + std::to_string(d.id[i]) + " in " + d.source + " has type " +
+                                    std::to_string(d.type[i]) + " but the scene has " + std::to_string(ns) +
+                                    " [[species]] (atom type t is species t-1: types 1-" + std::to_string(ns) +
+                                    " are allowed)");
+    const std::size_t k = std::size_t(d.type[i] - 1);
+    rmax[k] = std::max(rmax[k], d.radius[i]);
+    rho_sum[k] += d.density[i];
+    ++count[k];
+    rmax_all = std::max(rmax_all, d.radius[i]);
+    rho_all += d.density[i];
+  }
+  rho_all /= double(d.size());
+  for (std::size_t k = 0; k < ns; ++k) {
+    SpeciesSpec& sp = s.species[k];
+    if (count[k] > 0) {
+      sp.radius = rmax[k];
+      sp.density = rho_sum[k] / double(count[k]);
+    } else {
+      if (!(sp.radius > 0)) sp.radius = rmax_all;
+      if (!(sp.density > 0)) sp.density = rho_all;
+    }
+  }
+}
+
+/// [box] (kind = "box").
+void validateBox(Scene& s, const toml::table* t) {
+  Reader r(s.source, t, "box");
+  r.onlyKeys(kBoxKeys);
+  BoxSpec& b = s.box;
+  const std::string want = "an array of 3 booleans [x, y, z] (true = periodic axis; false = plane walls at lo and hi)";
+  const toml::node* p = r.find("periodic");
+  if (!p) r.missing("periodic", want);
+  const toml::array* a = p->as_array();
+  if (!a || a->size() != 3) r.reject("periodic", "must be " + want);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto* e = (*a)[k].as_boolean();
+    if (!e) r.reject("periodic", "must be " + want);
+    b.periodic[k] = e->get();
+  }
+  b.steps = r.integer("steps", 1, 1000000000000LL);
+  b.lo = r.vec3("lo", "m (default: the data file's xlo ylo zlo)", s.data->lo);
+  b.hi = r.vec3("hi", "m (default: the data file's xhi yhi zhi)", s.data->hi);
+  for (int k = 0; k < 3; ++k)
+    if (!(b.hi[k] > b.lo[k]))
+      r.reject(r.has("hi") ? "hi" : "lo", std::string("box.hi must exceed box.lo along every axis; along ") +
+                                              char('x' + k) + ": lo = " + shortestDouble(b.lo[k]) +
+                                              ", hi = " + shortestDouble(b.hi[k]));
+}
+
 Scene validate(const toml::table& root, const std::string& source) {
   Scene s;
   s.source = source;
   Reader top(s.source, &root, "");
-  if (root.empty()) top.missing("kind", "\"tumbler\" or \"impact\" (the file is empty)");
+  if (root.empty()) top.missing("kind", "\"tumbler\", \"impact\" or \"box\" (the file is empty)");
   top.onlyKeys(kTopKeys);
-  s.kind = top.choice("kind", {"impact", "tumbler"}) == 0 ? SceneKind::Impact : SceneKind::Tumbler;
+  const SceneKind kinds[] = {SceneKind::Impact, SceneKind::Tumbler, SceneKind::Box};
+  s.kind = kinds[top.choice("kind", {"impact", "tumbler", "box"})];
   const bool tumbler = s.kind == SceneKind::Tumbler;
+  const bool box = s.kind == SceneKind::Box;
+  const std::string kind_name = tumbler ? "tumbler" : box ? "box" : "impact";
   const toml::table* tu = subTable(top, root, "tumbler", false, "");
   const toml::table* im = subTable(top, root, "impact", false, "");
-  if (tumbler && im) top.fail("impact", "table [impact] is not allowed when kind = \"tumbler\"");
-  if (!tumbler && tu) top.fail("tumbler", "table [tumbler] is not allowed when kind = \"impact\"");
+  const toml::table* bx = subTable(top, root, "box", false, "");
+  if (!(s.kind == SceneKind::Impact) && im)
+    top.fail("impact", "table [impact] is not allowed when kind = \"" + kind_name + "\"");
+  if (!tumbler && tu) top.fail("tumbler", "table [tumbler] is not allowed when kind = \"" + kind_name + "\"");
+  if (!box && bx) top.fail("box", "table [box] is not allowed when kind = \"" + kind_name + "\"");
 
   const toml::table* model = subTable(top, root, "model", true, " with keys normal, tangential");
   Reader m(s.source, model, "model");
@@ -555,9 +650,12 @@ Scene validate(const toml::table& root, const std::string& source) {
   r.onlyKeys(kRunKeys);
   RunSpec& rs = s.run;
   rs.dt_fraction = r.real("dt_fraction", interval(0, true, 1, false), "", rs.dt_fraction);
+  rs.dt = r.real("dt", kPositive, "s (an absolute time step; overrides run.dt_fraction)", 0.0);
   if (tumbler && r.has("duration"))
     r.reject("duration", "kind = \"tumbler\" runs for tumbler.revolutions; remove run.duration");
-  if (!tumbler) rs.duration = r.real("duration", kPositive, "s");
+  if (box && r.has("duration"))
+    r.reject("duration", "kind = \"box\" runs for box.steps; remove run.duration");
+  if (!tumbler && !box) rs.duration = r.real("duration", kPositive, "s");
   rs.snapshot_interval = r.real("snapshot_interval", kNonNegative, "s", 0.0);
   rs.series_interval = r.real("series_interval", kNonNegative, "s", 0.0);
   rs.skin = r.real("skin", interval(0, true, 1, false), "(fraction of the smallest diameter)", rs.skin);
@@ -568,10 +666,18 @@ Scene validate(const toml::table& root, const std::string& source) {
   rs.png_each_snapshot = r.boolean("png_each_snapshot", false);
   rs.checkpoint_interval = r.real("checkpoint_interval", kNonNegative, "s", 0.0);
 
+  readInitial(s, root, top);
+  if (box && !s.data)
+    top.missing("initial", "a table [initial] with lammps_data = \"FILE.data\" when kind = \"box\" "
+                           "(the particles come from a LAMMPS data file)");
   validateSpecies(s, root, top);
+  if (s.data) applyData(s, top);
   validateCohesion(s, root, top);
 
-  if (tumbler) {
+  if (box) {
+    if (!bx) top.missing("box", "a table [box] (periodic, steps) when kind = \"box\"");
+    validateBox(s, bx);
+  } else if (tumbler) {
     if (!tu) top.missing("tumbler", "a table [tumbler] when kind = \"tumbler\"");
     validateTumbler(s, tu, top);
   } else {
@@ -579,14 +685,24 @@ Scene validate(const toml::table& root, const std::string& source) {
     validateImpact(s, im);
     if (!r.has("max_impact_speed")) rs.max_impact_speed = s.impact.speed;
   }
+  if (s.data && !r.has("max_impact_speed")) {
+    // Two atoms of the file meeting head-on at its largest speed (at least 1 m/s).
+    double vmax = 0;
+    for (std::size_t i = 0; i < s.data->size(); ++i)
+      vmax = std::max(vmax, std::sqrt(s.data->v[3 * i] * s.data->v[3 * i] + s.data->v[3 * i + 1] * s.data->v[3 * i + 1] +
+                                      s.data->v[3 * i + 2] * s.data->v[3 * i + 2]));
+    rs.max_impact_speed = std::max(1.0, 2 * vmax);
+  }
   rs.max_impact_speed = r.real("max_impact_speed", kPositive, "m/s", rs.max_impact_speed);
-  if (!tumbler && rs.max_impact_speed < s.impact.speed)
+  if (s.kind == SceneKind::Impact && rs.max_impact_speed < s.impact.speed)
     r.reject("max_impact_speed", "must be >= impact.speed = " + shortestDouble(s.impact.speed) + " m/s");
 
   // Walls: the drum (tumbler) and the plane (impact on a plane) need a material.
-  const bool need_wall = tumbler || s.impact.target == "plane";
+  const bool box_walls = box && !(s.box.periodic[0] && s.box.periodic[1] && s.box.periodic[2]);
+  const bool need_wall = tumbler || box_walls || (s.kind == SceneKind::Impact && s.impact.target == "plane");
   const toml::table* wall = subTable(top, root, "wall", need_wall,
-                                     tumbler ? " (the drum wall)" : " (the target plane)");
+                                     tumbler ? " (the drum wall)" : box ? " (the box walls of the non-periodic axes)"
+                                                                        : " (the target plane)");
   if (wall) {
     Reader w(s.source, wall, "wall");
     w.onlyKeys(kWallKeys);
@@ -705,6 +821,21 @@ std::optional<std::pair<std::size_t, std::size_t>> badUtf8(const std::string& s)
   return std::nullopt;
 }
 
+/// initial.lammps_data relative to the scene file's directory becomes absolute in the document,
+/// so the stored text (outputs, checkpoints, --resume) finds the same file from anywhere.
+void resolveDataPath(toml::table& root, const std::string& source) {
+  toml::node* ini = root.get("initial");
+  if (!ini || !ini->is_table()) return;
+  toml::node* n = ini->as_table()->get("lammps_data");
+  if (!n || !n->is_string() || n->as_string()->get().empty()) return;
+  std::filesystem::path p(n->as_string()->get());
+  if (p.is_relative()) p = std::filesystem::path(source).parent_path() / p;
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(p, ec);
+  if (!ec) p = abs;
+  ini->as_table()->insert_or_assign("lammps_data", p.lexically_normal().string());
+}
+
 }  // namespace
 
 Scene parseScene(const std::string& toml_text, const std::string& source_name,
@@ -728,6 +859,7 @@ Scene parseScene(const std::string& toml_text, const std::string& source_name,
                      std::to_string(e.source().begin.column) + ": TOML parse error: " + msg);
   }
   for (const auto& ov : overrides) applyOverride(root, ov, file);
+  resolveDataPath(root, source_name);
   Scene s = validate(root, source_name);
   std::ostringstream os;
   os << toml::toml_formatter(root);

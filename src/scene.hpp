@@ -3,6 +3,7 @@
 // key; errors name the file, the key, the value and what is allowed (dem::SceneError).
 #pragma once
 #include <array>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@ namespace dem {
 struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+struct LammpsData;  // io/lammps_data.hpp
 
 struct SpeciesSpec {
   std::string name;
@@ -71,6 +74,7 @@ struct CohesionSpec {
 
 struct RunSpec {
   double dt_fraction = 0.2;        ///< time step as a fraction of the Rayleigh step (eq. 4.3)
+  double dt = 0;                   ///< absolute time step [s]; > 0 overrides dt_fraction (0 = unset)
   double max_impact_speed = 1.0;   ///< largest expected impact speed, for the collision-time check [m/s]
   double duration = 0;             ///< simulated time [s] (impact); tumbler uses revolutions
   double snapshot_interval = 0;    ///< simulated time between HDF5 snapshots [s]; 0 = start and end only
@@ -102,7 +106,20 @@ struct ImpactSpec {
   int target_species = 0;        ///< target sphere's species index (target = "sphere")
 };
 
-enum class SceneKind { Impact, Tumbler };
+/// [box] (kind = "box"): particles from a data file in an orthogonal box; a non-periodic axis
+/// has plane walls at lo and hi.
+struct BoxSpec {
+  std::array<bool, 3> periodic{false, false, false};
+  std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};  ///< the data file's box unless overridden
+  long long steps = 0;                              ///< run length [steps]
+};
+
+/// [initial]: where the particles come from (empty = the scene kind's own insertion).
+struct InitialSpec {
+  std::string lammps_data;  ///< absolute path of a LAMMPS atom_style sphere data file
+};
+
+enum class SceneKind { Impact, Tumbler, Box };
 
 struct Scene {
   std::string source;   ///< file the scene came from (for messages)
@@ -116,6 +133,11 @@ struct Scene {
   RunSpec run;
   TumblerSpec tumbler;
   ImpactSpec impact;
+  BoxSpec box;
+  InitialSpec initial;
+  /// The particles of initial.lammps_data, read and checked while parsing (null without one).
+  /// Species radius/density are then the largest radius / mean density of that type's atoms.
+  std::shared_ptr<const LammpsData> data;
 };
 
 /// Parse and validate. `overrides` are "dotted.key=value" strings from `--set` applied before

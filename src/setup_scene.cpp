@@ -4,6 +4,10 @@
 #include <cmath>
 
 #include "insertion.hpp"
+#include "io/lammps_data.hpp"
+
+#include <numeric>
+#include <string>
 
 namespace dem {
 
@@ -52,6 +56,67 @@ void setupImpact(const Scene& s, SceneSetup& out) {
   out.end_time = s.run.duration;
 }
 
+/// The initial state from initial.lammps_data: atom type t is species t-1, ids kept for final.data.
+void fromData(const Scene& s, SceneSetup& out) {
+  const LammpsData& d = *s.data;
+  InitialState& st = out.init;
+  st.x = d.x;
+  st.v = d.v;
+  st.w = d.w;
+  st.radius = d.radius;
+  st.density = d.density;
+  st.species.resize(d.size());
+  for (size_t i = 0; i < d.size(); ++i) st.species[i] = d.type[i] - 1;
+  out.ids = d.id;
+}
+
+std::string atomText(const LammpsData& d, size_t i) {
+  char b[200];
+  std::snprintf(b, sizeof b, "atom id %lld (x = %.9g, %.9g, %.9g m, radius %.6g m)", d.id[i], d.x[3 * i], d.x[3 * i + 1],
+                d.x[3 * i + 2], d.radius[i]);
+  return b;
+}
+
+void setupBox(const Scene& s, SceneSetup& out) {
+  const BoxSpec& b = s.box;
+  const LammpsData& d = *s.data;
+  fromData(s, out);
+  double rmax = 0;
+  for (double r : d.radius) rmax = std::max(rmax, r);
+  const double cell = 2 * rmax + s.run.skin * 2 * *std::min_element(d.radius.begin(), d.radius.end());
+  for (int k = 0; k < 3; ++k) {
+    out.domain.lo[k] = b.lo[k];
+    out.domain.hi[k] = b.hi[k];
+    out.domain.periodic[k] = b.periodic[k];
+    const char ax = char('x' + k);
+    if (b.periodic[k]) {
+      if (b.hi[k] - b.lo[k] < 3 * cell)
+        throw SceneError(s.source + ": key 'box.periodic': periodic axis " + ax + " of length " +
+                         std::to_string(b.hi[k] - b.lo[k]) + " m is not allowed: a periodic axis must be >= 3 x (2 x largest radius + skin) = " +
+                         std::to_string(3 * cell) + " m (the periodic cell list needs 3 cells)");
+      continue;
+    }
+    // Plane walls at lo and hi, normals into the box.
+    PlaneWall lo{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, hi = lo;
+    lo.point[k] = b.lo[k];
+    lo.normal[k] = 1;
+    hi.point[k] = b.hi[k];
+    hi.normal[k] = -1;
+    out.walls.planes[out.walls.n_planes++] = lo;
+    out.walls.planes[out.walls.n_planes++] = hi;
+    for (size_t i = 0; i < d.size(); ++i) {
+      const double xk = d.x[3 * i + k];
+      if (!(xk >= b.lo[k] && xk <= b.hi[k]))
+        throw SceneError(s.source + ": key 'initial.lammps_data': " + d.source + ": " + atomText(d, i) +
+                         " is not allowed: outside the box along the non-periodic axis " + ax + " [" +
+                         std::to_string(b.lo[k]) + ", " + std::to_string(b.hi[k]) +
+                         "] m (walls at box.lo and box.hi); centres must lie inside");
+    }
+  }
+  out.steps = b.steps;
+  out.end_time = double(b.steps) * out.timestep.dt;
+}
+
 void setupTumbler(const Scene& s, SceneSetup& out) {
   const TumblerSpec& tb = s.tumbler;
   const double R = 0.5 * tb.diameter;
@@ -65,6 +130,20 @@ void setupTumbler(const Scene& s, SceneSetup& out) {
   out.domain.lo[2] = 0;
   out.domain.hi[2] = tb.depth;
   out.domain.periodic[2] = true;
+  out.end_time = tb.revolutions * 60.0 / tb.rpm;
+  if (s.data) {  // the particles of the data file replace the insertion; they must be inside the drum
+    fromData(s, out);
+    const LammpsData& d = *s.data;
+    for (size_t i = 0; i < d.size(); ++i) {
+      const double rho = std::hypot(d.x[3 * i], d.x[3 * i + 1]);
+      if (!(rho + d.radius[i] <= R))
+        throw SceneError(s.source + ": key 'initial.lammps_data': " + d.source + ": " + atomText(d, i) +
+                         " is not allowed: it reaches r = " + std::to_string(rho + d.radius[i]) +
+                         " m from the drum axis; particles must lie inside the drum (radius tumbler.diameter/2 = " +
+                         std::to_string(R) + " m, axis z through x = y = 0)");
+    }
+    return;
+  }
   const TumblerFill fill = fillTumbler(tb, s.species, s.run.seed);
   InitialState& st = out.init;
   const size_t n = fill.radius.size();
@@ -80,7 +159,6 @@ void setupTumbler(const Scene& s, SceneSetup& out) {
   st.species = fill.species;
   st.density.resize(n);
   for (size_t i = 0; i < n; ++i) st.density[i] = s.species[size_t(fill.species[i])].density;
-  out.end_time = tb.revolutions * 60.0 / tb.rpm;
 }
 
 }  // namespace
@@ -90,14 +168,53 @@ SceneSetup setupScene(const Scene& s) {
   out.timestep = chooseTimeStep(s);
   out.materials = materialTable(s);
   if (s.kind == SceneKind::Impact) setupImpact(s, out);
+  else if (s.kind == SceneKind::Box) setupBox(s, out);
   else setupTumbler(s, out);
   double rmin = 1e300;
-  for (const auto& sp : s.species) rmin = std::min(rmin, sp.radius);
+  if (s.data)  // the smallest radius actually present
+    for (double r : s.data->radius) rmin = std::min(rmin, r);
+  else
+    for (const auto& sp : s.species) rmin = std::min(rmin, sp.radius);
   out.params.dt = out.timestep.dt;
   out.params.skin = s.run.skin * 2 * rmin;
   out.params.reorder_every = s.run.reorder_every;
   out.params.gravity = {real(s.run.gravity[0]), real(s.run.gravity[1]), real(s.run.gravity[2])};
   return out;
+}
+
+}  // namespace dem
+
+namespace dem {
+
+void writeFinalData(const std::string& path, const FinalState& st, const SceneSetup& su, int n_species,
+                    const std::string& title) {
+  LammpsData d;
+  d.n_types = n_species;
+  for (int k = 0; k < 3; ++k) {
+    d.lo[size_t(k)] = su.domain.lo[k];
+    d.hi[size_t(k)] = su.domain.hi[k];
+  }
+  const size_t n = size_t(st.n);
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), size_t(0));
+  auto idOf = [&](size_t i) {
+    const auto g = size_t(st.gid[i]);
+    return su.ids.empty() || g >= su.ids.size() ? (long long)(g) + 1 : su.ids[g];
+  };
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return idOf(a) < idOf(b); });
+  for (size_t i : order) {
+    const auto g = size_t(st.gid[i]);
+    d.id.push_back(idOf(i));
+    d.type.push_back(st.species[i] + 1);
+    d.radius.push_back(st.radius[i]);
+    d.density.push_back(g < su.init.density.size() ? su.init.density[g] : 0.0);
+    for (int k = 0; k < 3; ++k) {
+      d.x.push_back(su.domain.wrap(k, st.x[3 * i + size_t(k)]));  // periodic axes: inside [lo, hi)
+      d.v.push_back(st.v[3 * i + size_t(k)]);
+      d.w.push_back(st.w[3 * i + size_t(k)]);
+    }
+  }
+  writeLammpsData(path, d, title);
 }
 
 }  // namespace dem

@@ -1,6 +1,7 @@
 // Host-side translation of a validated Scene into what a Simulation is built from: the pair
 // material table, the domain, the walls, the parameters and (for impacts) the initial state.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "dem/domain.hpp"
@@ -25,9 +26,25 @@ struct SceneSetup {
   double drum_radius = 0;  ///< tumbler
   double omega = 0;        ///< tumbler drum angular velocity [rad/s]
   double end_time = 0;     ///< simulated time to run [s]
+  long long steps = 0;     ///< box: steps to run
+  /// LAMMPS atom id of each particle by gid (from initial.lammps_data; empty: id = gid + 1).
+  std::vector<long long> ids;
 };
 
 /// Everything but the Simulation itself; throws SceneError for impossible set-ups.
 SceneSetup setupScene(const Scene& s);
+
+/// The LAMMPS data file of a state (types = species + 1, ids from `ids` by gid or gid + 1,
+/// densities from `density` by gid), sorted by id; host arrays in the Particles' current order.
+struct FinalState {
+  int n = 0;
+  const double* x = nullptr;  ///< n*3
+  std::vector<double> v, w;   ///< n*3 (converted to double by the caller)
+  std::vector<double> radius;
+  const int* species = nullptr;
+  std::vector<long long> gid;
+};
+void writeFinalData(const std::string& path, const FinalState& st, const SceneSetup& su, int n_species,
+                    const std::string& title);
 
 }  // namespace dem

@@ -1,5 +1,8 @@
 #include "timestep.hpp"
 
+#include "io/lammps_data.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -20,16 +23,43 @@ double mass(const SpeciesSpec& s) { return 4.0 / 3.0 * M_PI * std::pow(s.radius,
 double estar(double E1, double n1, double E2, double n2) {
   return 1.0 / ((1 - n1 * n1) / E1 + (1 - n2 * n2) / E2);
 }
+
+/// The species as the checks see them. Without a data file: the scene's. With one: each species
+/// that has atoms, with the smallest radius and the smallest density among them (both shorten
+/// the Rayleigh step and the collision time); species without atoms are left out.
+std::vector<SpeciesSpec> checkedSpecies(const Scene& scene) {
+  if (!scene.data) return scene.species;
+  const LammpsData& d = *scene.data;
+  const std::size_t ns = scene.species.size();
+  std::vector<double> rmin(ns, std::numeric_limits<double>::infinity()), rho(ns, std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const std::size_t k = std::size_t(d.type[i] - 1);
+    if (k >= ns) continue;  // refused by the scene parser already
+    rmin[k] = std::min(rmin[k], d.radius[i]);
+    rho[k] = std::min(rho[k], d.density[i]);
+  }
+  std::vector<SpeciesSpec> out;
+  for (std::size_t k = 0; k < ns; ++k) {
+    if (!std::isfinite(rmin[k])) continue;
+    SpeciesSpec sp = scene.species[k];
+    sp.radius = rmin[k];
+    sp.density = rho[k];
+    out.push_back(sp);
+  }
+  return out.empty() ? scene.species : out;
+}
 }  // namespace
 
 TimeStepReport chooseTimeStep(const Scene& scene) {
   TimeStepReport r;
+  const std::vector<SpeciesSpec> sp = checkedSpecies(scene);
   r.rayleigh = std::numeric_limits<double>::infinity();
-  for (const auto& s : scene.species) r.rayleigh = std::min(r.rayleigh, rayleighStep(s));
-  r.dt = scene.run.dt_fraction * r.rayleigh;
+  for (const auto& s : sp) r.rayleigh = std::min(r.rayleigh, rayleighStep(s));
+  const bool absolute = scene.run.dt > 0;
+  r.dt = absolute ? scene.run.dt : scene.run.dt_fraction * r.rayleigh;
+  r.fraction = r.dt / r.rayleigh;
   const double v = scene.run.max_impact_speed;
   r.min_collision = std::numeric_limits<double>::infinity();
-  const auto& sp = scene.species;
   auto consider = [&](double tc, const std::string& what) {
     if (tc < r.min_collision) { r.min_collision = tc; r.limiting_pair = what; }
   };
@@ -44,6 +74,14 @@ TimeStepReport chooseTimeStep(const Scene& scene) {
                                 estar(sp[a].youngs_modulus, sp[a].poisson_ratio, scene.wall.youngs_modulus, scene.wall.poisson_ratio), v),
              "species '" + sp[a].name + "' with the wall");
   }
+  if (absolute && !(r.dt <= r.rayleigh)) {
+    std::ostringstream os;
+    os << scene.source << ": key 'run.dt': value " << scene.run.dt
+       << " s is not allowed: it exceeds the Rayleigh step " << r.rayleigh
+       << " s (eq. 4.3, smallest radius present); Safe: run.dt <= "
+       << std::min(r.rayleigh, r.min_collision / kMinStepsPerCollision) << " s";
+    throw SceneError(os.str());
+  }
   if (!(r.dt > 0) || !std::isfinite(r.dt)) {  // dt_fraction in (0, 1] can still underflow dt to 0
     std::ostringstream os;
     os << scene.source << ": key 'run.dt_fraction': value " << scene.run.dt_fraction
@@ -56,6 +94,13 @@ TimeStepReport chooseTimeStep(const Scene& scene) {
     const double safe_dt = r.min_collision / kMinStepsPerCollision;
     const double safe_frac = std::min(1.0, safe_dt / r.rayleigh);
     std::ostringstream os;
+    if (absolute) {
+      os << scene.source << ": key 'run.dt': value " << r.dt << " s is not allowed: it resolves the Hertz collision of "
+         << r.limiting_pair << " at run.max_impact_speed = " << v << " m/s (t_c = " << r.min_collision
+         << " s, smallest radius present) in only " << r.steps_per_collision << " steps; at least "
+         << kMinStepsPerCollision << " are needed. Safe: run.dt <= " << safe_dt << " s";
+      throw SceneError(os.str());
+    }
     os << scene.source << ": key 'run.dt_fraction': value " << scene.run.dt_fraction
        << " is not allowed: dt = " << r.dt << " s resolves the Hertz collision of " << r.limiting_pair
        << " at run.max_impact_speed = " << v << " m/s (t_c = " << r.min_collision << " s) in only "

@@ -12,6 +12,7 @@ namespace dem {
 
 struct TimeStepReport {
   double dt = 0;               ///< chosen step [s]
+  double fraction = 0;         ///< dt / rayleigh (= run.dt_fraction unless run.dt is given)
   double rayleigh = 0;         ///< smallest Rayleigh step over species [s]
   double min_collision = 0;    ///< shortest Hertz collision time at max_impact_speed [s]
   double steps_per_collision = 0;
@@ -25,7 +26,9 @@ constexpr double kMinStepsPerCollision = 10.0;
 /// alpha = 0.1631 nu + 0.8766 is the Rayleigh-wave root, 0.9-0.95 as the source says).
 double rayleighStep(const SpeciesSpec& s);
 
-/// Choose and check the step; throws SceneError naming the safe dt_fraction when unsafe.
+/// Choose (run.dt, else run.dt_fraction x Rayleigh) and check the step; throws SceneError naming
+/// the safe value when unsafe. With a data file the checks use the smallest radius and density
+/// of each species' atoms (species without atoms are left out).
 TimeStepReport chooseTimeStep(const Scene& scene);
 
 }  // namespace dem

@@ -73,11 +73,25 @@ TEST(Cli, EverySceneRunsAndItsSummaryIsSane) {
     std::stringstream ss;
     ss << in.rdbuf();
     const bool tumbler = ss.str().find("kind = \"tumbler\"") != std::string::npos;
+    const bool box = ss.str().find("kind = \"box\"") != std::string::npos;
     const std::string extra = tumbler ? " --set tumbler.revolutions=0.004" : "";
     const Result r = runDem("run " + e.path().string() + " --quiet --out " + out + extra);
     ASSERT_EQ(r.rc, 0) << name << ": " << r.output;
     const auto j = summary(out);
-    if (tumbler) {
+    // Every run leaves its final state as a LAMMPS data file and lists it.
+    EXPECT_EQ(j["files"]["final_data"], "final.data") << name;
+    EXPECT_TRUE(fs::exists(out + "/final.data")) << name;
+    if (tumbler || box) {
+      EXPECT_GT(j["timing"]["steps"].get<long>(), 0) << name;
+      EXPECT_GT(j["timing"]["loop_seconds"].get<double>(), 0.0) << name;
+      EXPECT_GE(j["final_listed_pairs"].get<long>(), j["final_contacts"].get<long>()) << name;
+    }
+    if (box) {
+      EXPECT_GT(j["particles"].get<int>(), 100) << name;
+      EXPECT_GT(j["final_contacts"].get<int>(), 0) << name;
+      EXPECT_TRUE(std::isfinite(j["kinetic_energy"]["translational"].get<double>())) << name;
+      EXPECT_GE(dem::readSnapshotCount(out + "/particles.h5"), 2) << name;
+    } else if (tumbler) {
       EXPECT_GT(j["particles"].get<int>(), 100) << name;
       EXPECT_GT(j["final_contacts"].get<int>(), 0) << name;
       EXPECT_TRUE(std::isfinite(j["final_kinetic_energy"].get<double>())) << name;
@@ -229,6 +243,152 @@ TEST(Cli, SigkilledRunLeavesEveryListedSnapshotReadable) {
   const int n = dem::readSnapshotCount(out + "/particles.h5");
   EXPECT_GE(n, 1);
   for (int k = 0; k < n; ++k) EXPECT_GT(dem::readSnapshot(out + "/particles.h5", k).n(), 100) << "snapshot " << k;
+}
+
+}  // namespace
+
+// --- LAMMPS data files: kind = "box", tumbler from a data file, final.data ---
+#include "io/lammps_data.hpp"
+
+namespace {
+
+/// Two spheres of radius r, density rho, at x1 and x2 (y = z = mid-box), velocities vx1, vx2.
+dem::LammpsData pair(double L, double r, double x1, double x2, double vx1, double vx2) {
+  dem::LammpsData d;
+  d.n_types = 1;
+  d.lo = {0, 0, 0};
+  d.hi = {L, L, L};
+  d.id = {10, 20};
+  d.type = {1, 1};
+  d.radius = {r, r};
+  d.density = {2500, 2500};
+  d.x = {x1, 0.5 * L, 0.5 * L, x2, 0.5 * L, 0.5 * L};
+  d.v = {vx1, 0, 0, vx2, 0, 0};
+  d.w.assign(6, 0.0);
+  return d;
+}
+
+std::string boxScene(const std::string& periodic, long steps, const std::string& extra_run) {
+  return "kind = \"box\"\n[initial]\nlammps_data = \"pair.data\"\n[box]\nperiodic = " + periodic +
+         "\nsteps = " + std::to_string(steps) + "\n[run]\ngravity = [0.0, 0.0, 0.0]\n" + extra_run +
+         "\n[[species]]\nname = \"soft\"\nyoungs_modulus = 1e8\npoisson_ratio = 0.3\nfriction = 0.0\n"
+         "[wall]\nyoungs_modulus = 1e8\npoisson_ratio = 0.3\nfriction = 0.0\n"
+         "[model]\nnormal = \"hertz\"\ntangential = \"none\"\n";
+}
+
+/// Scene file + data file in a fresh directory; returns the scene path.
+std::string writeCase(const std::string& name, const std::string& scene, const dem::LammpsData& d,
+                      const std::string& data_name = "pair.data") {
+  const std::string dir = tmpDir(name + "_in");
+  fs::create_directories(dir);
+  dem::writeLammpsData(dir + "/" + data_name, d);
+  std::ofstream(dir + "/scene.toml") << scene;
+  return dir + "/scene.toml";
+}
+
+TEST(CliData, PeriodicBoxRunsAndReportsTimingAndFinalData) {
+  const double L = 8e-3, r = 1e-3;
+  const std::string scene = writeCase("box_pair", boxScene("[true, true, true]", 20, ""),
+                                      pair(L, r, 0.5 * L - r + 2.5e-5, 0.5 * L + r - 2.5e-5, 0, 0));  // overlapping
+  const std::string out = tmpDir("box_pair");
+  const Result res = runDem("run " + scene + " --quiet --backend serial --out " + out);
+  ASSERT_EQ(res.rc, 0) << res.output;
+  const auto j = summary(out);
+  EXPECT_EQ(j["kind"], "box");
+  EXPECT_EQ(j["particles"].get<int>(), 2);
+  EXPECT_EQ(j["steps"].get<long>(), 20);
+  const auto& t = j["timing"];
+  EXPECT_EQ(t["steps"].get<long>(), 20);
+  const double loop = t["loop_seconds"].get<double>();
+  EXPECT_GT(loop, 0.0);
+  EXPECT_LT(loop, j["wall_seconds"].get<double>());  // the stepping loop only, not set-up or output
+  EXPECT_NEAR(t["particle_steps_per_second"].get<double>(), 2.0 * 20 / loop, 1e-9 * 2 * 20 / loop);
+  EXPECT_NEAR(t["ns_per_particle_step"].get<double>(), 1e9 * loop / 40, 1e-6 * loop / 40 * 1e9);
+  EXPECT_EQ(t["threads"].get<int>(), 1);
+  EXPECT_EQ(t["backend"], "serial");
+  EXPECT_GE(j["final_listed_pairs"].get<long>(), 1);  // the pair stays listed (within the skin)
+  EXPECT_GE(j["final_listed_pairs"].get<long>(), j["final_contacts"].get<long>());
+  EXPECT_GT(j["kinetic_energy"]["translational"].get<double>(), 0.0);  // the overlap pushed them apart
+  EXPECT_EQ(j["kinetic_energy"]["rotational"].get<double>(), 0.0);    // head-on, no friction
+  const dem::LammpsData f = dem::readLammpsData(out + "/final.data");
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f.id, (std::vector<long long>{10, 20}));  // the file's ids are kept
+  EXPECT_EQ(f.type, (std::vector<int>{1, 1}));
+  EXPECT_EQ(f.radius, (std::vector<double>{r, r}));
+  EXPECT_EQ(f.density, (std::vector<double>{2500, 2500}));
+  EXPECT_EQ(f.lo, (std::array<double, 3>{0, 0, 0}));
+  EXPECT_EQ(f.hi, (std::array<double, 3>{L, L, L}));
+  EXPECT_LT(f.v[0], 0.0);  // pushed apart along x
+  EXPECT_GT(f.v[3], 0.0);
+  EXPECT_TRUE(fs::exists(out + "/series.csv"));
+  // --set reaches the box keys (the peer benchmark drives runs this way).
+  const std::string out2 = tmpDir("box_pair_set");
+  ASSERT_EQ(runDem("run " + scene + " --quiet --set box.steps=7 --set run.dt=1e-7 --out " + out2).rc, 0);
+  EXPECT_EQ(summary(out2)["timing"]["steps"].get<long>(), 7);
+  EXPECT_EQ(summary(out2)["dt"].get<double>(), 1e-7);
+}
+
+TEST(CliData, HeadOnHertzCollisionInABoxConservesEnergy) {
+  // Two equal elastic spheres, no friction, approaching at 0.5 m/s each inside walls (no axis
+  // periodic): after separation all energy is kinetic again, and the velocities are exchanged.
+  const double L = 0.01, r = 1e-3, gap = 1e-6, v = 0.5;
+  const std::string scene = writeCase("box_headon", boxScene("[false, false, false]", 150, "dt_fraction = 0.05"),
+                                      pair(L, r, 0.5 * L - r - 0.5 * gap, 0.5 * L + r + 0.5 * gap, v, -v));
+  const std::string out = tmpDir("box_headon");
+  const Result res = runDem("run " + scene + " --quiet --out " + out);
+  ASSERT_EQ(res.rc, 0) << res.output;
+  const auto j = summary(out);
+  const double m = 4.0 / 3.0 * M_PI * r * r * r * 2500;
+  const double ke0 = 2 * 0.5 * m * v * v;
+  EXPECT_EQ(j["final_contacts"].get<long>(), 0) << "the spheres must have separated";
+  const double ke = j["kinetic_energy"]["translational"].get<double>() + j["kinetic_energy"]["rotational"].get<double>();
+  EXPECT_NEAR(ke / ke0, 1.0, 1e-3);
+  const dem::LammpsData f = dem::readLammpsData(out + "/final.data");
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_NEAR(f.v[0], -v, 1e-3 * v);
+  EXPECT_NEAR(f.v[3], v, 1e-3 * v);
+  EXPECT_EQ(f.v[1], 0.0);
+  // And they really collided: each moved back past where it started minus the travel time.
+  EXPECT_LT(f.x[0], 0.5 * L - r);
+}
+
+TEST(CliData, TumblerFromADataFileStartsFromThoseParticles) {
+  dem::LammpsData d;
+  d.n_types = 2;
+  d.lo = {-0.03, -0.03, 0};
+  d.hi = {0.03, 0.03, 0.0096};
+  d.id = {1, 2, 5};
+  d.type = {1, 2, 2};
+  d.radius = {1.2e-3, 0.8e-3, 0.8e-3};
+  d.density = {2500, 2500, 2400};
+  d.x = {0.001, -0.02, 0.004, -0.01, -0.025, 0.005, 0.0123, -0.0201, 0.009};
+  d.v.assign(9, 0.0);
+  d.w.assign(9, 0.0);
+  std::ifstream in(kScenes + "tumbler.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  text.insert(text.find("[tumbler]"), "[initial]\nlammps_data = \"bed.data\"\n\n");
+  const std::string scene = writeCase("tumbler_data", text, d, "bed.data");
+  const std::string out = tmpDir("tumbler_data");
+  const Result res = runDem("run " + scene + " --quiet --set tumbler.revolutions=0.002 --out " + out);
+  ASSERT_EQ(res.rc, 0) << res.output;
+  const auto first = dem::readSnapshot(out + "/particles.h5", 0);
+  ASSERT_EQ(first.n(), 3);
+  for (int i = 0; i < first.n(); ++i) {  // snapshot ids are gids: the data file's atoms in id order
+    const auto g = size_t(first.id[size_t(i)]);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(first.x[3 * size_t(i) + size_t(k)], d.x[3 * g + size_t(k)]) << g;
+    EXPECT_EQ(first.radius[size_t(i)], d.radius[g]);
+    EXPECT_EQ(first.species[size_t(i)], d.type[g] - 1);
+  }
+  const auto j = summary(out);
+  EXPECT_EQ(j["particles"].get<int>(), 3);
+  EXPECT_GT(j["timing"]["steps"].get<long>(), 0);
+  EXPECT_TRUE(j["kinetic_energy"].contains("rotational"));
+  const dem::LammpsData f = dem::readLammpsData(out + "/final.data");
+  EXPECT_EQ(f.id, d.id);
+  EXPECT_EQ(f.type, d.type);
+  EXPECT_EQ(f.density, d.density);
 }
 
 }  // namespace

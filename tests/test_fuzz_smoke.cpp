@@ -224,7 +224,13 @@ class Mutator {
 TEST(FuzzSmoke, SeedCorpusKeepsTheContract) {
   for (const auto& p : filesIn(kSource + "/scenes", ".toml")) {
     const auto before = dem::fuzz::stats;
-    EXPECT_EQ(runOne("\n" + readFile(p)), "") << p;
+    // The harness parses text (source name "fuzz.toml" in the working directory), so a data file
+    // named relative to the scene's own directory is made absolute first.
+    std::string text = readFile(p);
+    const std::string key = "lammps_data = \"";
+    if (const auto k = text.find(key); k != std::string::npos)
+      text.insert(k + key.size(), std::filesystem::path(p).parent_path().string() + "/");
+    EXPECT_EQ(runOne("\n" + text), "") << p;
     EXPECT_EQ(dem::fuzz::stats.parsed, before.parsed + 1) << p << " should parse";
     EXPECT_EQ(dem::fuzz::stats.timestep_ok, before.timestep_ok + 1) << p << " should pass the dt check";
   }

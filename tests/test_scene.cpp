@@ -593,3 +593,217 @@ TEST(Scene, CohesionRulesAreEnforcedThroughSetToo) {
                            "\"thornton_ning\"", "\"thornton_yin\"", "cohesion = [any of \"capillary\""})
     EXPECT_NE(msg.find(part), std::string::npos) << msg;
 }
+
+// --- [initial] lammps_data, kind = "box", run.dt (src/io/lammps_data.hpp) ---
+#include "io/lammps_data.hpp"
+#include "setup_scene.hpp"
+
+namespace {
+
+/// A fresh directory with `scene.toml` (text) and `atoms.data` (a LAMMPS data file of `d`).
+std::string dataSceneDir(const std::string& name, const std::string& scene, const dem::LammpsData& d) {
+  const fs::path dir = fs::temp_directory_path() / ("dem_scene_data_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  dem::writeLammpsData((dir / "atoms.data").string(), d);
+  std::ofstream(dir / "scene.toml") << scene;
+  return (dir / "scene.toml").string();
+}
+
+dem::LammpsData twoAtoms(double r1, double r2, double L) {
+  dem::LammpsData d;
+  d.n_types = 1;
+  d.lo = {0, 0, 0};
+  d.hi = {L, L, L};
+  d.id = {10, 20};
+  d.type = {1, 1};
+  d.radius = {r1, r2};
+  d.density = {2500, 2600};
+  d.x = {0.3 * L, 0.5 * L, 0.5 * L, 0.7 * L, 0.5 * L, 0.5 * L};
+  d.v.assign(6, 0.0);
+  d.w.assign(6, 0.0);
+  return d;
+}
+
+const char* kBoxScene = R"(kind = "box"
+[initial]
+lammps_data = "atoms.data"
+[box]
+periodic = [true, true, false]
+steps = 10
+[run]
+gravity = [0.0, 0.0, 0.0]
+[[species]]
+name = "glass"
+radius = 2e-3       # inconsistent with the file: the file wins
+youngs_modulus = 1e8
+poisson_ratio = 0.3
+friction = 0.3
+[wall]
+youngs_modulus = 1e8
+poisson_ratio = 0.3
+friction = 0.3
+[model]
+normal = "hertz"
+tangential = "none"
+)";
+
+}  // namespace
+
+TEST(SceneData, ShippedBoxSceneReadsItsDataFileAndRoundTrips) {
+  const dem::Scene s = dem::loadScene(kScenes + "/box_bed_example.toml");
+  ASSERT_EQ(s.kind, dem::SceneKind::Box);
+  ASSERT_TRUE(s.data);
+  const dem::LammpsData d = dem::readLammpsData(kScenes + "/data/bed_small.data");
+  ASSERT_EQ(s.data->size(), d.size());
+  EXPECT_GE(d.size(), 100u);
+  EXPECT_EQ(s.box.periodic, (std::array<bool, 3>{true, true, true}));
+  EXPECT_EQ(s.box.lo, d.lo);
+  EXPECT_EQ(s.box.hi, d.hi);
+  // The stored path is absolute, so the stored text works from anywhere.
+  EXPECT_TRUE(fs::path(s.initial.lammps_data).is_absolute()) << s.initial.lammps_data;
+  EXPECT_TRUE(fs::equivalent(s.initial.lammps_data, kScenes + "/data/bed_small.data"));
+  const dem::Scene again = dem::parseScene(s.text, "elsewhere.toml");
+  EXPECT_EQ(again.text, s.text);
+  EXPECT_EQ(again.data->size(), d.size());
+  // Species radius/density (not given in the scene) are the file's largest radius / mean density.
+  double rmax = 0;
+  for (double r : d.radius) rmax = std::max(rmax, r);
+  EXPECT_EQ(s.species[0].radius, rmax);
+  EXPECT_EQ(s.species[0].density, 2500.0);
+  const dem::SceneSetup su = dem::setupScene(s);
+  EXPECT_EQ(su.walls.count(), 0);  // fully periodic
+  EXPECT_EQ(su.init.x, d.x);
+  EXPECT_EQ(su.steps, s.box.steps);
+}
+
+TEST(SceneData, BoxWallsTimeStepAndRunDtUseTheFile) {
+  const double L = 0.02;
+  const std::string path = dataSceneDir("box", kBoxScene, twoAtoms(1e-3, 0.5e-3, L));
+  const dem::Scene s = dem::loadScene(path);
+  EXPECT_EQ(s.species[0].radius, 1e-3);  // the file wins over radius = 2e-3
+  // The Rayleigh step and collision check use the smallest radius (and density) present.
+  dem::SpeciesSpec small = s.species[0];
+  small.radius = 0.5e-3;
+  small.density = 2500;
+  const dem::TimeStepReport ts = dem::chooseTimeStep(s);
+  EXPECT_DOUBLE_EQ(ts.rayleigh, dem::rayleighStep(small));
+  EXPECT_DOUBLE_EQ(ts.dt, 0.2 * ts.rayleigh);
+  // z is not periodic: plane walls at lo and hi with normals into the box.
+  const dem::SceneSetup su = dem::setupScene(s);
+  ASSERT_EQ(su.walls.n_planes, 2);
+  EXPECT_EQ(su.walls.planes[0].point[2], 0.0);
+  EXPECT_EQ(su.walls.planes[0].normal[2], 1.0);
+  EXPECT_EQ(su.walls.planes[1].point[2], L);
+  EXPECT_EQ(su.walls.planes[1].normal[2], -1.0);
+  EXPECT_TRUE(su.domain.periodic[0] && su.domain.periodic[1] && !su.domain.periodic[2]);
+  EXPECT_EQ(su.params.skin, 0.1 * 2 * 0.5e-3);
+  EXPECT_EQ(su.ids, (std::vector<long long>{10, 20}));
+  // run.dt overrides dt_fraction and is checked the same way.
+  const dem::Scene a = dem::loadScene(path, {"run.dt=1e-7", "run.dt_fraction=0.9"});
+  EXPECT_EQ(dem::chooseTimeStep(a).dt, 1e-7);
+  std::string msg = errorOf([&] { dem::chooseTimeStep(dem::loadScene(path, {"run.dt=1.0"})); });
+  EXPECT_NE(msg.find("key 'run.dt'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("exceeds the Rayleigh step"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Safe: run.dt <="), std::string::npos) << msg;
+  msg = errorOf([&] { dem::chooseTimeStep(dem::loadScene(path, {"run.dt=0.9e-5", "run.max_impact_speed=50"})); });
+  EXPECT_NE(msg.find("key 'run.dt'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("steps; at least 10"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Safe: run.dt <="), std::string::npos) << msg;
+  msg = errorOf([&] { dem::loadScene(path, {"run.dt=-1"}); });
+  EXPECT_NE(msg.find("key 'run.dt': value -1 is not allowed"), std::string::npos) << msg;
+}
+
+TEST(SceneData, BadDataScenesAreRefusedNamingTheKey) {
+  const double L = 0.02;
+  const std::string path = dataSceneDir("bad", kBoxScene, twoAtoms(1e-3, 1e-3, L));
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+      {{"box.steps=0"}, {"key 'box.steps'", "[1, "}},
+      {{"box.steps=1.5"}, {"key 'box.steps'", "an integer"}},
+      {{"box.periodic=[true, false]"}, {"key 'box.periodic'", "3 booleans"}},
+      {{"box.periodic=[1, 0, 0]"}, {"key 'box.periodic'", "3 booleans"}},
+      {{"box.hi=[0.02, 0.02, -1]"}, {"key 'box.hi'", "must exceed box.lo", "along z"}},
+      {{"box.speed=1"}, {"'box.speed'", "nearest allowed keys of [box]"}},
+      {{"initial.lammps_data=\"nope.data\""}, {"key 'initial.lammps_data'", "nope.data: cannot open"}},
+      {{"initial.lammps_data=3"}, {"key 'initial.lammps_data'", "non-empty string"}},
+      {{"run.duration=1"}, {"key 'run.duration'", "box.steps"}},
+      {{"kind=\"impact\""}, {"key 'box'", "table [box] is not allowed when kind = \"impact\""}},
+  };
+  for (const auto& [ovs, parts] : cases) {
+    SCOPED_TRACE(ovs.back());
+    const std::string msg = errorOf([&] { dem::loadScene(path, ovs); });
+    EXPECT_EQ(msg.rfind(path + ":", 0), 0u) << msg;
+    for (const auto& part : parts) EXPECT_NE(msg.find(part), std::string::npos) << msg;
+  }
+  // A box needs a data file; [box] only with kind = "box".
+  std::string text = kBoxScene;
+  text.replace(text.find("[initial]"), std::string("[initial]\nlammps_data = \"atoms.data\"\n").size(), "");
+  std::string msg = errorOf([&] { dem::parseScene(text, "nodata.toml"); });
+  EXPECT_NE(msg.find("nodata.toml: key 'initial': required key is missing"), std::string::npos) << msg;
+  // [initial] is refused for impacts (they place their own spheres).
+  msg = errorOf([&] {
+    dem::parseScene(readFile(kScenes + "/impact_spheres.toml") + "\n[initial]\nlammps_data = \"" +
+                        fs::path(path).parent_path().string() + "/atoms.data\"\n", "imp.toml");
+  });
+  EXPECT_NE(msg.find("imp.toml: key 'initial': table [initial] is not allowed when kind = \"impact\""),
+            std::string::npos) << msg;
+  // A type beyond the species, and a file error keeps the data file's name and line.
+  dem::LammpsData three = twoAtoms(1e-3, 1e-3, L);
+  three.n_types = 2;
+  three.type = {1, 2};
+  const std::string p2 = dataSceneDir("type", kBoxScene, three);
+  msg = errorOf([&] { dem::loadScene(p2); });
+  EXPECT_NE(msg.find("key 'initial.lammps_data'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("atom id 20"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("has type 2 but the scene has 1 [[species]]"), std::string::npos) << msg;
+  {
+    std::ofstream(fs::path(p2).parent_path() / "atoms.data") << "t\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n"
+                                                                "0 1 zlo zhi\nAtoms # atomic\n1 1 0.5 0.5 0.5\n";
+  }
+  msg = errorOf([&] { dem::loadScene(p2); });
+  EXPECT_EQ(msg.rfind(p2 + ": key 'initial.lammps_data': LAMMPS data file refused: ", 0), 0u) << msg;
+  EXPECT_NE(msg.find((fs::path(p2).parent_path() / "atoms.data").string() + ":7: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("only atom_style sphere"), std::string::npos) << msg;
+  // Centres outside the non-periodic bounds are refused by the set-up, naming the atom.
+  dem::LammpsData out = twoAtoms(1e-3, 1e-3, L);
+  out.x[5] = 1.5 * L;
+  msg = errorOf([&] { dem::setupScene(dem::loadScene(dataSceneDir("outside", kBoxScene, out))); });
+  EXPECT_NE(msg.find("atom id 20"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("non-periodic axis z"), std::string::npos) << msg;
+  // A periodic axis shorter than 3 cells.
+  msg = errorOf([&] { dem::setupScene(dem::loadScene(path, {"box.hi=[0.005, 0.02, 0.02]"})); });
+  EXPECT_NE(msg.find("key 'box.periodic': periodic axis x"), std::string::npos) << msg;
+}
+
+TEST(SceneData, TumblerFromADataFileStartsFromExactlyThosePositions) {
+  // Three atoms of two types inside the default drum (R = 30 mm), one given in the file with an
+  // image flag along z (periodic depth).
+  dem::LammpsData d;
+  d.n_types = 2;
+  d.lo = {-0.03, -0.03, 0};
+  d.hi = {0.03, 0.03, 0.0096};
+  d.id = {1, 2, 5};
+  d.type = {1, 2, 2};
+  d.radius = {1.2e-3, 0.8e-3, 0.8e-3};
+  d.density = {2500, 2500, 2400};
+  d.x = {0.001, -0.02, 0.004, -0.01, -0.025, 0.005, 0.0123, -0.0201, 0.009};
+  d.v = {0.1, 0, 0, 0, 0, 0, 0, 0, 0};
+  d.w.assign(9, 0.0);
+  std::string text = readFile(kScenes + "/tumbler.toml");
+  text.insert(text.find("[tumbler]"), "[initial]\nlammps_data = \"atoms.data\"\n\n");
+  const std::string path = dataSceneDir("tumbler", text, d);
+  const dem::Scene s = dem::loadScene(path);
+  const dem::SceneSetup su = dem::setupScene(s);
+  EXPECT_EQ(su.init.x, d.x);
+  EXPECT_EQ(su.init.v, d.v);
+  EXPECT_EQ(su.init.radius, d.radius);
+  EXPECT_EQ(su.init.density, d.density);
+  EXPECT_EQ(su.init.species, (std::vector<int>{0, 1, 1}));
+  EXPECT_TRUE(su.walls.has_drum);
+  // One atom poking through the drum wall is refused.
+  d.x[0] = 0.0295;
+  d.x[1] = 0.0;
+  const std::string msg = errorOf([&] { dem::setupScene(dem::loadScene(dataSceneDir("tumbler_out", text, d))); });
+  EXPECT_NE(msg.find("atom id 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("inside the drum"), std::string::npos) << msg;
+}
