@@ -1,6 +1,7 @@
 # Thin wrapper over the CMake presets. Both entry points install what is missing first.
 #   make run    build (OpenMP preset) and run the default tumbler scene into runs/tumbler/
 #   make test   build and run the test suite (OpenMP preset, then the Serial-only build)
+#   make asan   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer (CI runs it too)
 PRESET ?= openmp
 JOBS ?= $(shell nproc)
 SCENE ?= scenes/tumbler.toml
@@ -36,10 +37,9 @@ bench: setup
 	@cmake --build --preset bench -j $(JOBS)
 	OMP_PROC_BIND=false build/bench/bench/dem_bench --benchmark_counters_tabular=true
 
+# AddressSanitizer + UBSan build and run of the whole test suite (scripts/asan.sh); a CI step.
 asan: setup
-	@cmake --preset asan >/dev/null
-	@cmake --build --preset asan -j $(JOBS)
-	cd build/asan && ctest --output-on-failure -j $(JOBS)
+	DEM_ASAN_JOBS=$(JOBS) scripts/asan.sh -j $(JOBS)
 
 clean:
 	rm -rf build
