@@ -112,6 +112,25 @@ inline std::string finalTitle(const Scene& scene, long step, double time) {
   return "final state of " + scene.source + b;
 }
 
+/// When to write the periodic checkpoint: every `every` steps (run.checkpoint_interval, simulated
+/// time) and/or once `wall_s` seconds of wall clock have passed since the last one
+/// (run.checkpoint_wall_interval), whichever comes first. Either may be off (0).
+class CheckpointCadence {
+ public:
+  CheckpointCadence(long every, double wall_s) : every_(every), wall_(wall_s), last_(clock::now()) {}
+  bool due(long step) const {
+    if (every_ > 0 && step % every_ == 0) return true;
+    return wall_ > 0 && std::chrono::duration<double>(clock::now() - last_).count() >= wall_;
+  }
+  void written() { last_ = clock::now(); }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  long every_;
+  double wall_;
+  clock::time_point last_;
+};
+
 /// Progress lines on stderr: steps/s, simulated time, ETA.
 class Progress {
  public:
@@ -301,6 +320,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   const double dt = sim.dt();
   const long ckpt_every =
       scene.run.checkpoint_interval > 0 ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / dt))) : 0;
+  CheckpointCadence cadence(ckpt_every, scene.run.checkpoint_wall_interval);
   const long total = long(std::ceil(su.end_time / dt));
   const long snap_every = scene.run.snapshot_interval > 0 ? std::max(1L, long(std::llround(scene.run.snapshot_interval / dt))) : total;
   const long series_every = scene.run.series_interval > 0 ? std::max(1L, long(std::llround(scene.run.series_interval / dt))) : std::max(1L, total / 100);
@@ -335,7 +355,10 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
         }
       }
     }
-    if (ckpt_every > 0 && s % ckpt_every == 0) checkpoint();
+    if (cadence.due(s)) {
+      checkpoint();
+      cadence.written();
+    }
     if (stopRequested()) {
       checkpoint();
       throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s) +
@@ -415,6 +438,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   const long total = long(su.steps);
   const long ckpt_every =
       scene.run.checkpoint_interval > 0 ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / dt))) : 0;
+  CheckpointCadence cadence(ckpt_every, scene.run.checkpoint_wall_interval);
   const long snap_every =
       scene.run.snapshot_interval > 0 ? std::max(1L, long(std::llround(scene.run.snapshot_interval / dt))) : total;
   const long series_every = scene.run.series_interval > 0
@@ -449,7 +473,10 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
         last_snap_time = sim.time();
       }
     }
-    if (ckpt_every > 0 && s % ckpt_every == 0) checkpoint();
+    if (cadence.due(s)) {
+      checkpoint();
+      cadence.written();
+    }
     if (stopRequested()) {
       checkpoint();
       throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s) +

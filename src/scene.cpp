@@ -30,7 +30,7 @@ const Keys kTopKeys = {"kind",    "run",         "species",       "wall",    "mo
                        "adhesion", "box",     "initial"};
 const Keys kRunKeys = {"dt_fraction", "dt", "max_impact_speed", "duration", "snapshot_interval",
                        "series_interval", "skin", "reorder_every", "seed", "gravity",
-                       "png_each_snapshot", "checkpoint_interval"};
+                       "png_each_snapshot", "checkpoint_interval", "checkpoint_wall_interval"};
 const Keys kSpeciesKeys = {"name", "radius", "density", "youngs_modulus", "poisson_ratio",
                            "friction", "yield_stress", "fraction", "wet", "contact_angle_deg",
                            "surface_energy", "hamaker", "charge"};
@@ -665,6 +665,7 @@ Scene validate(const toml::table& root, const std::string& source) {
   rs.gravity = r.vec3("gravity", "m/s^2", rs.gravity);
   rs.png_each_snapshot = r.boolean("png_each_snapshot", false);
   rs.checkpoint_interval = r.real("checkpoint_interval", kNonNegative, "s", 0.0);
+  rs.checkpoint_wall_interval = r.real("checkpoint_wall_interval", kNonNegative, "s (wall clock)", 0.0);
 
   readInitial(s, root, top);
   if (box && !s.data)

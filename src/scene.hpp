@@ -85,6 +85,7 @@ struct RunSpec {
   std::array<double, 3> gravity{0.0, -9.81, 0.0};
   bool png_each_snapshot = false;  ///< tumbler: draw a PNG at each snapshot, not only at the end
   double checkpoint_interval = 0;  ///< simulated time between checkpoints [s]; 0 = only on SIGINT/SIGTERM
+  double checkpoint_wall_interval = 0;  ///< wall-clock time between checkpoints [s]; 0 = off (either cadence may fire)
 };
 
 struct TumblerSpec {

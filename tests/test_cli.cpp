@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 
+#include "checkpoint.hpp"
 #include "output/snapshot_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -392,3 +393,28 @@ TEST(CliData, TumblerFromADataFileStartsFromThoseParticles) {
 }
 
 }  // namespace
+
+// run.checkpoint_wall_interval: a wall-clock cadence. With a cadence shorter than one step every
+// step checkpoints, so the checkpoint left behind holds the final step; resuming from it must give
+// bit for bit the straight run's final state (the box driver; the tumbler is tested with SIGTERM).
+TEST(CliData, WallClockCheckpointCadenceWritesResumableCheckpoints) {
+  const double L = 8e-3, r = 1e-3;
+  const auto d = pair(L, r, 0.5 * L - r + 2.5e-5, 0.5 * L + r - 2.5e-5, 0.01, -0.02);
+  const std::string scene = writeCase("ckw", boxScene("[true, true, true]", 40, ""), d);
+  const std::string common = " --quiet --backend serial --set run.snapshot_interval=0 --out ";
+  const std::string straight = tmpDir("ckw_straight"), timed = tmpDir("ckw_timed"), resumed = tmpDir("ckw_resumed");
+  ASSERT_EQ(runDem("run " + scene + common + straight).rc, 0);
+  const Result t = runDem("run " + scene + " --set run.checkpoint_wall_interval=1e-9" + common + timed);
+  ASSERT_EQ(t.rc, 0) << t.output;
+  ASSERT_TRUE(fs::exists(timed + "/checkpoint.h5"));
+  EXPECT_EQ(dem::readCheckpoint(timed + "/checkpoint.h5").step, 40);
+  const Result r2 = runDem("run --resume " + timed + "/checkpoint.h5 --quiet --out " + resumed);
+  ASSERT_EQ(r2.rc, 0) << r2.output;
+  const auto x = dem::readSnapshot(straight + "/particles.h5", dem::readSnapshotCount(straight + "/particles.h5") - 1);
+  const auto y = dem::readSnapshot(resumed + "/particles.h5", dem::readSnapshotCount(resumed + "/particles.h5") - 1);
+  expectBitwiseEqual(x, y, "straight vs wall-cadence checkpoint + resume");
+  // A negative cadence is refused like every other bad value (exit code 2, naming the key).
+  const Result bad = runDem("run " + scene + " --quiet --set run.checkpoint_wall_interval=-1 --out " + tmpDir("ckw_bad"));
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.output.find("checkpoint_wall_interval"), std::string::npos) << bad.output;
+}
