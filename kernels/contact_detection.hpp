@@ -3,13 +3,17 @@
 // in CSR rows with partners in increasing j, plus `first` per slot and the transposed index
 // (for each j, the slots where it is `second`, in increasing slot order).
 //
-// Two sweeps over the 27 neighbour cells, no atomics:
-//   count: each particle i counts partners j > i (its row) and j < i (its transposed row; by
-//          symmetry of the predicate this is the number of slots where i is `second`);
-//   scan:  exclusive parallel_scan of both counts -> offsets, tr_offsets;
-//   fill:  particle i writes its row and its lower partners, each sorted ascending (insertion
-//          sort, rows are short), then a lookup turns lower partner i of j into the slot (i, j)
-//          (slots of row i precede those of row i+1, so ascending i = ascending slot).
+// Two sweeps over the 27 neighbour cells; each pair's distance is tested once, by its lower index:
+//   count: each particle i counts its partners j > i (its row);
+//   scan:  exclusive parallel_scan -> offsets;
+//   fill:  particle i writes its row, sorted ascending (insertion sort, rows are short), and
+//          counts each partner j's transposed entry with an atomic increment (an integer count,
+//          so the result does not depend on the order);
+//   transpose: scan of those counts -> tr_offsets; each slot s = (i, j) takes a place in j's
+//          segment with an atomic cursor, then each segment is sorted ascending, so the final
+//          transposed index is deterministic whatever order the atomics ran in.
+// (The previous version tested every pair from both ends, twice; this one halves the distance
+// tests: detect 575 -> see docs/benchmarks.md.)
 // Cost (measured, 200k random particles, radii 0.5-1, phi ~0.55, after a reorder, one core under
 // load): cell binning ~22 ns/particle, detection ~1.1 us/particle (two 27-cell sweeps, ~78
 // candidates each). Amortised over the 10-50 steps between rebuilds this is tens of ns/step.
@@ -80,6 +84,7 @@ struct ContactBuffers {
   template <class T> using View = Kokkos::View<T, Mem>;
   ContactList<Mem> list;
   View<index_t*> first_cap, second_cap, tr_cap;  ///< capacity >= list.n_slots
+  View<index_t*> tr_cursor;                      ///< [n] fill cursors of the transpose (scratch)
   View<gid_t*> gid;                              ///< gid of each index at this build
   View<double* [3]> x_ref;                       ///< positions at this build
   /// Make room for ns slots and point the list's slot arrays at exact-size subviews.
@@ -138,68 +143,62 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
   Kokkos::parallel_for("dem::detectContacts::count", Range(0, n).set_chunk_size(chunk),
                        KOKKOS_LAMBDA(const index_t i) {
                          const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
-                         index_t up = 0, low = 0;
+                         index_t up = 0;
                          cl.forEachNeighborCell(cof(i), [&](const index_t c) {
                            for (index_t q = co(c); q < co(c + 1); ++q) {
                              const index_t j = cp(q);
-                             const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)}, rj = radius(j);
-                             if (j > i) {
-                               up += cut(xi, ri, xj, rj);
-                             } else if (j < i) {
-                               low += cut(xj, rj, xi, ri);
-                             }
+                             if (j <= i) continue;  // each pair is tested once, by its lower index
+                             const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
+                             up += cut(xi, ri, xj, radius(j));
                            }
                          });
                          off(i) = up;
-                         troff(i) = low;
                        });
   const index_t ns = detail::exclusiveScanInPlace<Exec>("dem::detectContacts::scan", off, n);
-  const index_t nt = detail::exclusiveScanInPlace<Exec>("dem::detectContacts::tr_scan", troff, n);
-  if (ns != nt) throw std::logic_error("dem::detectContacts: asymmetric pair predicate");
   buf.sizeSlots(ns);
-  const auto first = L.first, second = L.second, tr = L.tr_slots;
+  detail::ensureExtent(buf.tr_cursor, size_t(n), "dem::ContactList::tr_cursor");
+  const auto first = L.first, second = L.second, tr = L.tr_slots, cur = buf.tr_cursor;
+  Kokkos::deep_copy(Exec(), troff, index_t(0));
+  Kokkos::deep_copy(Exec(), cur, index_t(0));
   Kokkos::parallel_for("dem::detectContacts::fill", Range(0, n).set_chunk_size(chunk),
                        KOKKOS_LAMBDA(const index_t i) {
                          const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
-                         const index_t u0 = off(i), l0 = troff(i);
-                         index_t u = u0, l = l0;
+                         const index_t u0 = off(i);
+                         index_t u = u0;
                          cl.forEachNeighborCell(cof(i), [&](const index_t c) {
                            for (index_t q = co(c); q < co(c + 1); ++q) {
                              const index_t j = cp(q);
-                             const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)}, rj = radius(j);
-                             if (j > i) {
-                               if (cut(xi, ri, xj, rj)) {
-                                 first(u) = i;
-                                 second(u++) = j;
-                               }
-                             } else if (j < i && cut(xj, rj, xi, ri)) {
-                               tr(l++) = j;
-                             }
+                             if (j <= i) continue;
+                             const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
+                             if (cut(xi, ri, xj, radius(j))) second(u++) = j;
                            }
                          });
-                         for (index_t a = u0 + 1; a < u; ++a) {  // insertion sorts
+                         for (index_t a = u0; a < u; ++a) {  // insertion sort (rows are short)
+                           first(a) = i;
                            const index_t v = second(a);
                            index_t b = a;
                            for (; b > u0 && second(b - 1) > v; --b) second(b) = second(b - 1);
                            second(b) = v;
+                           Kokkos::atomic_increment(&troff(v));  // an integer count: order-free
                          }
-                         for (index_t a = l0 + 1; a < l; ++a) {
+                       });
+  const index_t nt = detail::exclusiveScanInPlace<Exec>("dem::detectContacts::tr_scan", troff, n);
+  if (ns != nt) throw std::logic_error("dem::detectContacts: transposed count differs from the slot count");
+  Kokkos::parallel_for("dem::detectContacts::transpose", Range(0, n).set_chunk_size(chunk),
+                       KOKKOS_LAMBDA(const index_t i) {
+                         for (index_t s = off(i); s < off(i + 1); ++s) {
+                           const index_t j = second(s);
+                           tr(troff(j) + Kokkos::atomic_fetch_add(&cur(j), index_t(1))) = s;
+                         }
+                       });
+  Kokkos::parallel_for("dem::detectContacts::transpose_sort", Range(0, n).set_chunk_size(chunk),
+                       KOKKOS_LAMBDA(const index_t j) {  // the atomics' order is arbitrary: sort
+                         const index_t l0 = troff(j), l1 = troff(j + 1);
+                         for (index_t a = l0 + 1; a < l1; ++a) {
                            const index_t v = tr(a);
                            index_t b = a;
                            for (; b > l0 && tr(b - 1) > v; --b) tr(b) = tr(b - 1);
                            tr(b) = v;
-                         }
-                       });
-  Kokkos::parallel_for("dem::detectContacts::transpose", Range(0, n).set_chunk_size(chunk),
-                       KOKKOS_LAMBDA(const index_t j) {
-                         for (index_t q = troff(j); q < troff(j + 1); ++q) {
-                           const index_t i = tr(q);
-                           index_t lo = off(i), hi = off(i + 1);  // binary search j in row i
-                           while (hi - lo > 1) {
-                             const index_t mid = (lo + hi) / 2;
-                             if (second(mid) <= j) lo = mid; else hi = mid;
-                           }
-                           tr(q) = lo;
                          }
                        });
   Exec().fence();
