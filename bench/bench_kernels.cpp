@@ -23,6 +23,7 @@
 
 #include "bench_common.hpp"
 #include "dem/laws/hertz.hpp"
+#include "dem/laws/linear_coulomb.hpp"
 #include "dem/laws/mindlin.hpp"
 #include "dem/laws/thornton.hpp"
 
@@ -199,8 +200,10 @@ struct Options {
   double min_time = 0.2;
 };
 
+enum class Set { All, ModelDependent, PairAndStep };
+
 template <class Exec, class ModelT>
-void registerModel(long n, double min_time, bool model_independent_too) {
+void registerModel(long n, double min_time, Set set) {
   const std::string tail = std::string("/") + backendName<Exec>() + "/" + ModelT::name() + "/" + std::to_string(n);
   auto reg = [&](const std::string& name, auto fn) {
     benchmark::RegisterBenchmark((name + tail).c_str(), fn)
@@ -212,7 +215,12 @@ void registerModel(long n, double min_time, bool model_independent_too) {
   auto kb = [&](const char* name, Kernel k) {
     reg(name, [n, k](benchmark::State& st) { kernelBench<Exec, ModelT>(st, n, k); });
   };
-  if (model_independent_too) {  // these do not depend on the contact law
+  if (set == Set::PairAndStep) {  // the law ladder: what each level of contact physics costs
+    kb("pair", Kernel::Pair);
+    reg("step", [n](benchmark::State& st) { stepBench<Exec, ModelT>(st, n); });
+    return;
+  }
+  if (set == Set::All) {  // these do not depend on the contact law
     kb("displacement", Kernel::Displacement);
     kb("cells", Kernel::Cells);
     kb("detect", Kernel::Detect);
@@ -228,8 +236,12 @@ void registerModel(long n, double min_time, bool model_independent_too) {
 
 template <class Exec>
 void registerBackend(long n, double min_time) {
-  registerModel<Exec, Model<ThorntonNormal, MindlinTangential>>(n, min_time, true);
-  registerModel<Exec, Model<HertzNormal, MindlinTangential>>(n, min_time, false);
+  registerModel<Exec, Model<ThorntonNormal, MindlinTangential>>(n, min_time, Set::All);
+  registerModel<Exec, Model<HertzNormal, MindlinTangential>>(n, min_time, Set::ModelDependent);
+  // Law ladder (pair pass and whole step only): frictionless Hertz, then a linear tangential
+  // spring with Coulomb cap (LAMMPS-like), against the two microslip models above.
+  registerModel<Exec, Model<HertzNormal, LinearCoulombTangential>>(n, min_time, Set::PairAndStep);
+  registerModel<Exec, Model<HertzNormal, NoTangential>>(n, min_time, Set::PairAndStep);
 }
 
 std::vector<std::string> splitList(const std::string& s) {
