@@ -78,6 +78,34 @@ struct CellList {
     }
   }
 
+  /// Calls f(q0, q1) for ranges [q0, q1) of cell_particles covering the same (up to) 27 cells as
+  /// forEachNeighborCell: cells are stored x-fastest, so the three cells of a row dx = -1..1 are
+  /// one contiguous range unless the row wraps or meets a non-periodic edge (then one range per
+  /// cell). 9 ranges instead of 27 loops in the interior.
+  template <class F>
+  KOKKOS_INLINE_FUNCTION void forEachNeighborRange(index_t c, const F& f) const {
+    const int cx = c % ncell[0], cy = (c / ncell[0]) % ncell[1], cz = c / (ncell[0] * ncell[1]);
+    const bool interior_x = cx >= 1 && cx + 1 < ncell[0];
+    for (int dz = -1; dz <= 1; ++dz) {
+      int z = cz + dz;
+      if (!wrapOrSkip(2, z)) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        int y = cy + dy;
+        if (!wrapOrSkip(1, y)) continue;
+        if (interior_x) {
+          f(cell_offsets(cellIndex(cx - 1, y, z)), cell_offsets(cellIndex(cx + 1, y, z) + 1));
+          continue;
+        }
+        for (int dx = -1; dx <= 1; ++dx) {
+          int xx = cx + dx;
+          if (!wrapOrSkip(0, xx)) continue;
+          const index_t c2 = cellIndex(xx, y, z);
+          f(cell_offsets(c2), cell_offsets(c2 + 1));
+        }
+      }
+    }
+  }
+
   /// Bin x(0..n-1). Throws std::runtime_error (host) for a periodic axis with < 3 cells.
   void build(const View<double* [3]>& x, index_t n, const Domain& dom, double min_cell_size) {
     if (!(min_cell_size > 0)) throw std::runtime_error("dem::CellList: min_cell_size must be > 0");

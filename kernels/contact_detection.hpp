@@ -3,17 +3,20 @@
 // in CSR rows with partners in increasing j, plus `first` per slot and the transposed index
 // (for each j, the slots where it is `second`, in increasing slot order).
 //
-// Two sweeps over the 27 neighbour cells; each pair's distance is tested once, by its lower index:
-//   count: each particle i counts its partners j > i (its row);
+// One sweep over the 27 neighbour cells (as 9 contiguous row ranges in the interior); each pair's
+// distance is tested once, by its lower index:
+//   sweep: each particle i writes its partners j > i into a fixed-capacity scratch row and
+//          counts them (rows longer than the capacity are swept again in the fill; the capacity
+//          follows the longest row seen, up to 64);
 //   scan:  exclusive parallel_scan -> offsets;
-//   fill:  particle i writes its row, sorted ascending (insertion sort, rows are short), and
+//   fill:  particle i copies its row, sorted ascending (insertion sort, rows are short), and
 //          counts each partner j's transposed entry with an atomic increment (an integer count,
 //          so the result does not depend on the order);
 //   transpose: scan of those counts -> tr_offsets; each slot s = (i, j) takes a place in j's
 //          segment with an atomic cursor, then each segment is sorted ascending, so the final
 //          transposed index is deterministic whatever order the atomics ran in.
-// (The previous version tested every pair from both ends, twice; this one halves the distance
-// tests: detect 575 -> see docs/benchmarks.md.)
+// (Earlier versions tested every pair from both ends, in two sweeps: 596 ns per particle on the
+// 1e5 bench bed, serial; one-sided tests 440; one sweep with row ranges: see docs/benchmarks.md.)
 // Cost (measured, 200k random particles, radii 0.5-1, phi ~0.55, after a reorder, one core under
 // load): cell binning ~22 ns/particle, detection ~1.1 us/particle (two 27-cell sweeps, ~78
 // candidates each). Amortised over the 10-50 steps between rebuilds this is tens of ns/step.
@@ -85,6 +88,8 @@ struct ContactBuffers {
   ContactList<Mem> list;
   View<index_t*> first_cap, second_cap, tr_cap;  ///< capacity >= list.n_slots
   View<index_t*> tr_cursor;                      ///< [n] fill cursors of the transpose (scratch)
+  View<index_t*> row_scratch;                    ///< [n x row_capacity] partners found by the sweep
+  index_t row_capacity = 16;                     ///< grows to the longest row seen (at most 64)
   View<gid_t*> gid;                              ///< gid of each index at this build
   View<double* [3]> x_ref;                       ///< positions at this build
   /// Make room for ns slots and point the list's slot arrays at exact-size subviews.
@@ -140,20 +145,32 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
   const auto cp = cells.cell_particles, co = cells.cell_offsets, cof = cells.cell_of;
   const auto off = L.offsets, troff = L.tr_offsets;
   const PairCutoff cut{MinImage(dom), skin};
-  Kokkos::parallel_for("dem::detectContacts::count", Range(0, n).set_chunk_size(chunk),
-                       KOKKOS_LAMBDA(const index_t i) {
-                         const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
-                         index_t up = 0;
-                         cl.forEachNeighborCell(cof(i), [&](const index_t c) {
-                           for (index_t q = co(c); q < co(c + 1); ++q) {
-                             const index_t j = cp(q);
-                             if (j <= i) continue;  // each pair is tested once, by its lower index
-                             const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
-                             up += cut(xi, ri, xj, radius(j));
-                           }
-                         });
-                         off(i) = up;
-                       });
+  // One sweep: each row's partners go to a fixed-capacity scratch row as they are found (and are
+  // counted beyond it); the fill then copies and sorts, re-sweeping only rows that overflowed.
+  const index_t cap = buf.row_capacity;
+  detail::ensureExtent(buf.row_scratch, size_t(n) * size_t(cap), "dem::ContactList::row_scratch");
+  const auto scr = buf.row_scratch;
+  index_t longest = 0;
+  Kokkos::parallel_reduce("dem::detectContacts::sweep", Range(0, n).set_chunk_size(chunk),
+                          KOKKOS_LAMBDA(const index_t i, index_t& mx) {
+                            const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
+                            const size_t row = size_t(i) * size_t(cap);
+                            index_t up = 0;
+                            cl.forEachNeighborRange(cof(i), [&](const index_t q0, const index_t q1) {
+                              for (index_t q = q0; q < q1; ++q) {
+                                const index_t j = cp(q);
+                                if (j <= i) continue;  // each pair is tested once, by its lower index
+                                const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
+                                if (cut(xi, ri, xj, radius(j))) {
+                                  if (up < cap) scr(row + size_t(up)) = j;
+                                  ++up;
+                                }
+                              }
+                            });
+                            off(i) = up;
+                            if (up > mx) mx = up;
+                          },
+                          Kokkos::Max<index_t>(longest));
   const index_t ns = detail::exclusiveScanInPlace<Exec>("dem::detectContacts::scan", off, n);
   buf.sizeSlots(ns);
   detail::ensureExtent(buf.tr_cursor, size_t(n), "dem::ContactList::tr_cursor");
@@ -162,18 +179,23 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
   Kokkos::deep_copy(Exec(), cur, index_t(0));
   Kokkos::parallel_for("dem::detectContacts::fill", Range(0, n).set_chunk_size(chunk),
                        KOKKOS_LAMBDA(const index_t i) {
-                         const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
-                         const index_t u0 = off(i);
-                         index_t u = u0;
-                         cl.forEachNeighborCell(cof(i), [&](const index_t c) {
-                           for (index_t q = co(c); q < co(c + 1); ++q) {
-                             const index_t j = cp(q);
-                             if (j <= i) continue;
-                             const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
-                             if (cut(xi, ri, xj, radius(j))) second(u++) = j;
-                           }
-                         });
-                         for (index_t a = u0; a < u; ++a) {  // insertion sort (rows are short)
+                         const index_t u0 = off(i), u1 = off(i + 1);
+                         if (u1 - u0 <= cap) {
+                           const size_t row = size_t(i) * size_t(cap);
+                           for (index_t a = u0; a < u1; ++a) second(a) = scr(row + size_t(a - u0));
+                         } else {  // overflowed its scratch row: sweep again, writing directly
+                           const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
+                           index_t u = u0;
+                           cl.forEachNeighborRange(cof(i), [&](const index_t q0, const index_t q1) {
+                             for (index_t q = q0; q < q1; ++q) {
+                               const index_t j = cp(q);
+                               if (j <= i) continue;
+                               const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
+                               if (cut(xi, ri, xj, radius(j))) second(u++) = j;
+                             }
+                           });
+                         }
+                         for (index_t a = u0; a < u1; ++a) {  // insertion sort (rows are short)
                            first(a) = i;
                            const index_t v = second(a);
                            index_t b = a;
@@ -182,6 +204,9 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                            Kokkos::atomic_increment(&troff(v));  // an integer count: order-free
                          }
                        });
+  // Next build: room for the longest row seen (bounded, so that a few huge particles among many
+  // small ones re-sweep their rows instead of inflating n x capacity).
+  if (longest > cap) buf.row_capacity = longest < index_t(64) ? longest : index_t(64);
   const index_t nt = detail::exclusiveScanInPlace<Exec>("dem::detectContacts::tr_scan", troff, n);
   if (ns != nt) throw std::logic_error("dem::detectContacts: transposed count differs from the slot count");
   Kokkos::parallel_for("dem::detectContacts::transpose", Range(0, n).set_chunk_size(chunk),

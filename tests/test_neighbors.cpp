@@ -173,6 +173,30 @@ TYPED_TEST(Neighbors, CellListDetectionEqualsBruteForce) {
   }
 }
 
+// Rows longer than the sweep's scratch capacity (16 at the first build, at most 64 later): a few
+// big spheres (radius 4) among 3000 small ones (radius 0.5) have 100+ partners each, and have
+// the lowest indices so that every partner is in their row. The first build overflows and
+// re-sweeps those rows; the later builds use the grown capacity (64) and still overflow. Both must
+// equal brute force.
+TYPED_TEST(Neighbors, LongRowsBeyondTheScratchCapacityEqualBruteForce) {
+  using Exec = TypeParam;
+  const Domain d = makeDomain(false, false, false);  // cells of 8.2: too few for periodic axes
+  HostP p = makePacking(d, 23, 3000);
+  for (index_t i = 0; i < p.n; ++i) p.radius(i) = real(i < 5 ? 4.0 : 0.5);
+  const double skin = 0.2;
+  ContactDetector<Exec> det(skin);
+  det.build(p, d);
+  const auto ref = bruteForceContactList<Mem>(p.x, p.radius, p.n, d, skin);
+  index_t longest = 0;
+  for (index_t i = 0; i < p.n; ++i) longest = std::max(longest, ref.offsets(i + 1) - ref.offsets(i));
+  EXPECT_GT(longest, 64);  // the case is meaningful: some rows exceed even the largest capacity
+  expectConsistent(det.list());
+  expectSameList(det.list(), ref);
+  det.build(p, d);
+  det.build(p, d);
+  expectSameList(det.list(), ref);
+}
+
 TYPED_TEST(Neighbors, DisplacementCriterionReturnsTrueMaxDisplacement) {
   using Exec = TypeParam;
   const Domain d = makeDomain(true, false, true);
