@@ -200,7 +200,7 @@ struct Options {
   double min_time = 0.2;
 };
 
-enum class Set { All, ModelDependent, PairAndStep };
+enum class Set { All, ModelDependent, PairAndStep, PairOnly };
 
 template <class Exec, class ModelT>
 void registerModel(long n, double min_time, Set set) {
@@ -215,9 +215,9 @@ void registerModel(long n, double min_time, Set set) {
   auto kb = [&](const char* name, Kernel k) {
     reg(name, [n, k](benchmark::State& st) { kernelBench<Exec, ModelT>(st, n, k); });
   };
-  if (set == Set::PairAndStep) {  // the law ladder: what each level of contact physics costs
+  if (set == Set::PairAndStep || set == Set::PairOnly) {  // the law ladder: what each law costs
     kb("pair", Kernel::Pair);
-    reg("step", [n](benchmark::State& st) { stepBench<Exec, ModelT>(st, n); });
+    if (set == Set::PairAndStep) reg("step", [n](benchmark::State& st) { stepBench<Exec, ModelT>(st, n); });
     return;
   }
   if (set == Set::All) {  // these do not depend on the contact law
@@ -241,7 +241,9 @@ void registerBackend(long n, double min_time) {
   // Law ladder (pair pass and whole step only): frictionless Hertz, then a linear tangential
   // spring with Coulomb cap (LAMMPS-like), against the two microslip models above.
   registerModel<Exec, Model<HertzNormal, LinearCoulombTangential>>(n, min_time, Set::PairAndStep);
-  registerModel<Exec, Model<HertzNormal, NoTangential>>(n, min_time, Set::PairAndStep);
+  // (No step for frictionless Hertz: nothing dissipates the lattice's stored energy and the bed
+  // blows up within a few hundred steps; the overlap guard stops it.)
+  registerModel<Exec, Model<HertzNormal, NoTangential>>(n, min_time, Set::PairOnly);
 }
 
 std::vector<std::string> splitList(const std::string& s) {

@@ -86,6 +86,8 @@ for fname, threads in (("threads1.json", 1), ("threads2.json", 2)):
             cfg = parts[2] if parts[2] == "serial" else f"omp{threads}"
             stream.setdefault(parts[1], {})[cfg] = b["GB_per_s"]
             continue
+        if len(parts) < 4 or not parts[3].isdigit():  # not a kernel benchmark (e.g. BM_Cohesion_*)
+            continue
         kernel, backend, model, n = parts[0], parts[1], parts[2], int(parts[3])
         cfg = "serial" if backend == "serial" else f"omp{threads}"
         if cfg not in configs:
