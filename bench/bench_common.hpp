@@ -13,7 +13,7 @@
 // soft glass-like material (E = 5 MPa, nu = 0.3, rho = 2500 kg/m^3, mu = 0.5, Thornton yield
 // pressure p_y = 0.127 E*, i.e. yield overlap alpha_y = 0.04 R*, so most contacts are plastic).
 // Time step: 0.2 x the Rayleigh step dt_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (eq. 4.3 of
-// the dissertation, as in src/timestep.hpp). Skin 0.1 x the smallest diameter (RunSpec default).
+// the dissertation, as in src/timestep.hpp). Skin 0.1 x the smallest diameter (as the peers run).
 #pragma once
 #include <Kokkos_Core.hpp>
 #include <benchmark/benchmark.h>
@@ -104,7 +104,7 @@ inline BedSetup makeBed(long n_target, const BedSpec& s = {}) {
   b.table = {combine(body, body), combine(body, body), combine(body, body), combine(body, body)};
   const double G = body.E / (2 * (1 + body.nu));
   b.dt = 0.2 * M_PI * rmin * std::sqrt(s.density / G) / (0.1631 * body.nu + 0.8766);
-  b.skin = 0.1 * 2 * rmin;
+  b.skin = 0.1 * 2 * rmin;  // 0.1 d as in the peer comparison (the engine default is 0.05 d since 2026-12-12)
   // Drum about the box's z axis, slightly inside the xy square's circumcircle: only the corner
   // columns (~5% of the particles, like a tumbler's rim layer) touch it; everyone else evaluates
   // the drum geometry and the law's out-of-contact branch, as in a tumbler.

@@ -79,7 +79,7 @@ struct RunSpec {
   double duration = 0;             ///< simulated time [s] (impact); tumbler uses revolutions
   double snapshot_interval = 0;    ///< simulated time between HDF5 snapshots [s]; 0 = start and end only
   double series_interval = 0;      ///< simulated time between time-series rows [s]
-  double skin = 0.1;               ///< neighbour skin as a fraction of the smallest diameter
+  double skin = 0.05;              ///< neighbour skin as a fraction of the smallest diameter (docs/accuracy.md)
   int reorder_every = 20;          ///< reorder particles by cell every k-th rebuild (0 = never)
   unsigned long long seed = 1;     ///< random seed (insertion)
   std::array<double, 3> gravity{0.0, -9.81, 0.0};

@@ -289,7 +289,9 @@ std::string writeCase(const std::string& name, const std::string& scene, const d
 
 TEST(CliData, PeriodicBoxRunsAndReportsTimingAndFinalData) {
   const double L = 8e-3, r = 1e-3;
-  const std::string scene = writeCase("box_pair", boxScene("[true, true, true]", 20, ""),
+  // skin 0.1 d: after 20 steps the separating pair is still inside it (at the default 0.05 d it
+  // has just left the list, and final_listed_pairs would be 0).
+  const std::string scene = writeCase("box_pair", boxScene("[true, true, true]", 20, "skin = 0.1"),
                                       pair(L, r, 0.5 * L - r + 2.5e-5, 0.5 * L + r - 2.5e-5, 0, 0));  // overlapping
   const std::string out = tmpDir("box_pair");
   const Result res = runDem("run " + scene + " --quiet --backend serial --out " + out);

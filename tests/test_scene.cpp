@@ -697,7 +697,7 @@ TEST(SceneData, BoxWallsTimeStepAndRunDtUseTheFile) {
   EXPECT_EQ(su.walls.planes[1].point[2], L);
   EXPECT_EQ(su.walls.planes[1].normal[2], -1.0);
   EXPECT_TRUE(su.domain.periodic[0] && su.domain.periodic[1] && !su.domain.periodic[2]);
-  EXPECT_EQ(su.params.skin, 0.1 * 2 * 0.5e-3);
+  EXPECT_EQ(su.params.skin, 0.05 * 2 * 0.5e-3);  // the default run.skin, times the smallest diameter
   EXPECT_EQ(su.ids, (std::vector<long long>{10, 20}));
   // run.dt overrides dt_fraction and is checked the same way.
   const dem::Scene a = dem::loadScene(path, {"run.dt=1e-7", "run.dt_fraction=0.9"});

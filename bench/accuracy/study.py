@@ -205,12 +205,12 @@ def main():
     if want("skin"):
         print("knob: neighbour skin", flush=True)
         skins = [0.05, 0.1, 0.4] if q else [0.02, 0.05, 0.1, 0.2, 0.4]
-        base, _ = R.run(dem, T, dict(tumb, **{"run.dt_fraction": "0.25", "run.skin": "0.1"}), reps)
+        base, _ = R.run(dem, T, dict(tumb, **{"run.dt_fraction": "0.25", "run.skin": "0.05"}), reps)
         for sk in skins:
             summ, med = R.run(dem, T, dict(tumb, **{"run.dt_fraction": "0.25", "run.skin": sk}), reps)
             if summ is None:
                 continue
-            tumbler_errors("skin", sk, summ, med, base, note="vs skin 0.1 at dt 0.25; rebuilds %d" % summ["neighbour_rebuilds"])
+            tumbler_errors("skin", sk, summ, med, base, note="vs skin 0.05 (the default) at dt 0.25; rebuilds %d" % summ["neighbour_rebuilds"])
 
     if want("reorder"):
         print("knob: reorder frequency", flush=True)
