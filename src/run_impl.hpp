@@ -229,6 +229,9 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
       separated = true;
     }
     prog.update(s + 1, sim.time());
+    if (stopRequested())  // impact runs last seconds: no checkpoint, just a clean stop
+      throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s + 1) +
+                        "; impact runs are not checkpointed (they last seconds): run the scene again");
     if (separated && sim.time() > t_end + 0.1 * (t_end - t_start)) break;
   }
   const Kin after = kin();
