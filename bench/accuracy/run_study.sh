@@ -27,5 +27,5 @@ fi
 # One curve per knob: the headline metric of each scene (impact closed forms, tumbler angle and KE).
 "$plot" "$out/accuracy.csv" "$out/accuracy.png" contact_duration_rel max_overlap_rel restitution_abs \
   restitution_abs_vs_thornton_closed_form tangential_restitution_abs_vs_mindlin_dt0.02 \
-  angle_of_repose_abs_deg kinetic_energy_rel
+  angle_of_repose_abs_deg kinetic_energy_rel energy_drift_rel
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

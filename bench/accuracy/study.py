@@ -25,6 +25,7 @@ Error references:
 Standard library only. Usage: study.py [--quick] [--dem PATH] [--dem-float PATH] [--out results]
 """
 import argparse
+import random
 import csv
 import json
 import math
@@ -71,6 +72,91 @@ def impact_closed_forms(scene_path, overrides):
     return out
 
 
+def read_data(path):
+    """Box, radii, densities, positions, velocities of a LAMMPS atom_style sphere data file."""
+    lo, hi, atoms, vels, sec = [0.0] * 3, [1.0] * 3, {}, {}, None
+    with open(path) as f:
+        for raw in f:
+            line = raw.split("#")[0].strip() if not raw.strip().startswith("Atoms") else raw.strip()
+            if not line:
+                continue
+            w = line.split()
+            if len(w) == 4 and w[2].endswith("lo") and w[3].endswith("hi"):
+                k = "xyz".index(w[2][0])
+                lo[k], hi[k] = float(w[0]), float(w[1])
+            elif w[0] in ("Atoms", "Velocities", "Masses"):
+                sec = w[0]
+            elif sec == "Atoms" and len(w) >= 7:
+                atoms[int(w[0])] = [float(v) for v in w[2:7]]  # diameter density x y z
+            elif sec == "Velocities" and len(w) >= 7:
+                vels[int(w[0])] = [float(v) for v in w[1:7]]
+    return lo, hi, atoms, vels
+
+
+def elastic_energy(path, E, nu):
+    """Total energy of an elastic, frictionless Hertz packing in a periodic box from its data file:
+    sum 1/2 m v^2 + 1/2 I w^2 (I = 2/5 m r^2) + sum over overlapping pairs (8/15) E* sqrt(R*) a^{5/2},
+    E* = E / (2 (1 - nu^2)) (equal materials), minimum image along all three axes."""
+    lo, hi, atoms, vels = read_data(path)
+    L = [hi[k] - lo[k] for k in range(3)]
+    Es = E / (2 * (1 - nu * nu))
+    ids = sorted(atoms)
+    kin = 0.0
+    for i in ids:
+        d, rho = atoms[i][0], atoms[i][1]
+        r = 0.5 * d
+        m = rho * 4.0 / 3.0 * math.pi * r ** 3
+        v = vels.get(i, [0.0] * 6)
+        kin += 0.5 * m * (v[0] ** 2 + v[1] ** 2 + v[2] ** 2) + 0.5 * 0.4 * m * r * r * (v[3] ** 2 + v[4] ** 2 + v[5] ** 2)
+    pot = 0.0
+    for a in range(len(ids)):
+        ra, xa = 0.5 * atoms[ids[a]][0], atoms[ids[a]][2:5]
+        for b in range(a + 1, len(ids)):
+            rb, xb = 0.5 * atoms[ids[b]][0], atoms[ids[b]][2:5]
+            d2 = 0.0
+            for k in range(3):
+                dk = xb[k] - xa[k]
+                dk -= L[k] * round(dk / L[k])
+                d2 += dk * dk
+            ov = ra + rb - math.sqrt(d2)
+            if ov > 0:
+                Rs = ra * rb / (ra + rb)
+                pot += 8.0 / 15.0 * Es * math.sqrt(Rs) * ov ** 2.5
+    return kin + pot
+
+
+def write_elastic_gas(dirpath, m=5, r=1e-3, spacing=2.6, vmax=0.2, rho=2500.0, E=1e7, nu=0.3, seed=3):
+    """An elastic, frictionless packing that starts without overlaps: m^3 spheres of radius r on a
+    lattice of spacing `spacing` r (solid fraction ~0.24), random velocities in [-vmax, vmax], in a
+    periodic cube; a box scene reading it. Returns (scene path, initial energy)."""
+    rng = random.Random(seed)
+    a = spacing * r
+    Lb = m * a
+    lines = ["LAMMPS data file: elastic frictionless gas for the energy-drift study (bench/accuracy/study.py)", "",
+             "%d atoms" % m ** 3, "1 atom types", ""] + ["0 %.17g %slo %shi" % (Lb, c, c) for c in "xyz"] + [
+             "", "Atoms # sphere", ""]
+    vel = ["", "Velocities", ""]
+    n = 0
+    for iz in range(m):
+        for iy in range(m):
+            for ix in range(m):
+                n += 1
+                x = [(c + 0.5) * a + 0.1 * r * (rng.random() - 0.5) for c in (ix, iy, iz)]
+                lines.append("%d 1 %.17g %.17g %.17g %.17g %.17g" % (n, 2 * r, rho, x[0], x[1], x[2]))
+                v = [vmax * (2 * rng.random() - 1) for _ in range(3)]
+                vel.append("%d %.17g %.17g %.17g 0 0 0" % (n, v[0], v[1], v[2]))
+    data = os.path.join(dirpath, "elastic_gas.data")
+    with open(data, "w") as f:
+        f.write("\n".join(lines + vel) + "\n")
+    scene = os.path.join(dirpath, "elastic_gas.toml")
+    with open(scene, "w") as f:
+        f.write('kind = "box"\n[initial]\nlammps_data = "%s"\n[box]\nperiodic = [true, true, true]\nsteps = 100\n'
+                '[run]\ngravity = [0.0, 0.0, 0.0]\nmax_impact_speed = 0.5\nsnapshot_interval = 0\n'
+                '[[species]]\nname = "elastic"\nyoungs_modulus = %.17g\npoisson_ratio = %.17g\nfriction = 0.0\n'
+                '[model]\nnormal = "hertz"\ntangential = "none"\n' % (data, E, nu))
+    return scene, elastic_energy(data, E, nu)
+
+
 class Runner:
     def __init__(self, args):
         self.args = args
@@ -79,8 +165,10 @@ class Runner:
         self.count = 0
         self.cache = {}
 
-    def run(self, binary, scene, sets, repeats):
-        """Run `repeats` times; returns (summary of the last run, medians dict) or (None, error)."""
+    def run(self, binary, scene, sets, repeats, extract=None):
+        """Run `repeats` times; returns (summary of the last run, medians dict) or (None, error).
+        `extract(out_dir)`, if given, reads extra numbers from the last run's files into
+        summary["extra"] before the output is deleted."""
         key = (binary, scene, tuple(sorted(sets.items())), repeats)
         if key in self.cache:
             return self.cache[key]
@@ -105,6 +193,8 @@ class Runner:
                 return self.cache[key]
             with open(os.path.join(out, "summary.json")) as f:
                 summ = json.load(f)
+            if extract is not None:
+                summ["extra"] = extract(out)
             walls.append(summ["wall_seconds"])
             exts.append(ext)
             cpus.append(cpu)
@@ -131,7 +221,7 @@ def main():
     ap.add_argument("--dem-float", default=os.environ.get("DEM_FLOAT", os.path.join(ROOT, "build/float/dem")))
     ap.add_argument("--out", default=os.path.join(ROOT, "results"))
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--only", default="", help="comma-separated knob groups (dt,skin,reorder,law,float,table)")
+    ap.add_argument("--only", default="", help="comma-separated knob groups (dt,skin,reorder,law,float,table,drift)")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     q = args.quick
@@ -275,6 +365,33 @@ def main():
                 continue
             tumbler_errors("table_points", tp, summ, med, wref, scene=TW,
                            note="vs 128 points; F(S) interpolation error vs direct solution %s (docs/cohesion-capillary.md)" % quoted[tp])
+
+    if want("drift"):
+        # Energy drift of an elastic, frictionless packing: total energy (kinetic + Hertz elastic,
+        # from final.data) after the same simulated time, against the initial energy (all kinetic:
+        # no overlaps at the start). Velocity Verlet is symplectic: the error is bounded and ~dt^2
+        # for a smooth force; Hertz's alpha^{3/2} is not smooth at contact onset, which is what
+        # the finite step pays for.
+        print("knob: energy drift (elastic frictionless packing)", flush=True)
+        gas, E0 = write_elastic_gas(R.work)
+        E_gas, nu_gas, r_gas, rho_gas = 1e7, 0.3, 1e-3, 2500.0
+        G = E_gas / (2 * (1 + nu_gas))
+        dt_R = math.pi * r_gas * math.sqrt(rho_gas / G) / (0.1631 * nu_gas + 0.8766)
+        T_sim = 0.05 if q else 0.2
+        final = lambda out: elastic_energy(os.path.join(out, "final.data"), E_gas, nu_gas)
+        for prec, b, fs in (("double", dem, dts), ("float", demf, [0.2])):
+            if prec == "float" and not os.path.exists(b):
+                continue
+            for f in fs:
+                steps = max(1, int(round(T_sim / (f * dt_R))))
+                summ, med = R.run(b, gas, {"run.dt_fraction": f, "box.steps": steps}, reps, extract=final)
+                if summ is None:
+                    rows.append({"knob": "energy_drift", "setting": f, "precision": prec, "scene": "elastic_gas.toml",
+                                 "error_metric": "refused", "note": med})
+                    continue
+                add("energy_drift", f, gas, "energy_drift_rel", rel(summ["extra"], E0), med, prec,
+                    note="|E(T) - E(0)|/E(0), T = %.3g s, %d steps, 125 spheres, Hertz frictionless; E0 = %.6g J" % (
+                        steps * summ["dt"], steps, E0))
 
     path = os.path.join(args.out, "accuracy.csv")
     fields = ["knob", "setting", "precision", "scene", "error_metric", "error_value", "cost_per_step_s",
