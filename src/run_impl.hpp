@@ -131,6 +131,65 @@ class CheckpointCadence {
   clock::time_point last_;
 };
 
+/// What the long-running drivers (tumbler, box) share around sim.step(): resuming from
+/// --resume, the timed and guarded step (a guard's message is extended with the last good
+/// snapshot), the checkpoint cadence and the checkpoint-and-stop on SIGINT/SIGTERM.
+template <class Sim>
+class SteppingLoop {
+ public:
+  SteppingLoop(Sim& sim, const Scene& scene, const RunOptions& opt, const SnapshotWriter& writer)
+      : sim_(sim), scene_(scene), writer_(writer), path_(opt.out_dir + "/checkpoint.h5"),
+        cadence_(scene.run.checkpoint_interval > 0
+                     ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / sim.dt())))
+                     : 0,
+                 scene.run.checkpoint_wall_interval) {
+    if (opt.resume.empty()) return;
+    sim_.restore(readCheckpoint(opt.resume));
+    if (!opt.quiet)
+      std::fprintf(stderr, "[dem] resumed from %s at step %ld (t = %.6g s)\n", opt.resume.c_str(), sim_.stepCount(),
+                   sim_.time());
+  }
+  /// One step, timed; GuardError gains the last good snapshot (`last_snap_time`, the writer's last).
+  void step(double last_snap_time) {
+    try {
+      timer_.step(sim_);
+    } catch (const GuardError& e) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg, " The last good snapshot (t = %.6g s) is #%d in %s.", last_snap_time,
+                    writer_.count() - 1, writer_.indexPath().c_str());
+      throw GuardError(e.what() + std::string(msg));
+    }
+  }
+  /// After step s: the periodic checkpoint when due, and on a signal a checkpoint and Interrupted.
+  void afterStep(long s) {
+    if (cadence_.due(s)) {
+      checkpoint();
+      cadence_.written();
+    }
+    if (stopRequested()) {
+      checkpoint();
+      throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s) +
+                        "; checkpoint written to " + path_ + "; continue with: dem run --resume " + path_ +
+                        " --out NEWDIR");
+    }
+  }
+  const StepTimer& timer() const { return timer_; }
+
+ private:
+  void checkpoint() {
+    Checkpoint c;
+    sim_.save(c);
+    c.scene_text = scene_.text;
+    writeCheckpoint(path_, c);
+  }
+  Sim& sim_;
+  const Scene& scene_;
+  const SnapshotWriter& writer_;
+  std::string path_;
+  CheckpointCadence cadence_;
+  StepTimer timer_;
+};
+
 /// Progress lines on stderr: steps/s, simulated time, ETA.
 class Progress {
  public:
@@ -304,26 +363,11 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     std::snprintf(title, sizeof title, "t = %.2f s, %.2f rev, IS = %.3f", sim.time(), sim.time() / rev_period, last_is);
     drawDrumCrossSection(path, R, int(hs.n()), hs.x.data(), hs.radius.data(), hs.species.data(), title);
   };
-  const std::string ckpt_path = opt.out_dir + "/checkpoint.h5";
-  auto checkpoint = [&]() {
-    Checkpoint c;
-    sim.save(c);
-    c.scene_text = scene.text;
-    writeCheckpoint(ckpt_path, c);
-  };
-  if (!opt.resume.empty()) {
-    sim.restore(readCheckpoint(opt.resume));
-    if (!opt.quiet)
-      std::fprintf(stderr, "[dem] resumed from %s at step %ld (t = %.6g s)\n", opt.resume.c_str(), sim.stepCount(),
-                   sim.time());
-  }
+  SteppingLoop<Sim> loop(sim, scene, opt, writer);  // resumes from --resume if given
   hs.pull(sim.particles());
   analyse();
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
   const double dt = sim.dt();
-  const long ckpt_every =
-      scene.run.checkpoint_interval > 0 ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / dt))) : 0;
-  CheckpointCadence cadence(ckpt_every, scene.run.checkpoint_wall_interval);
   const long total = long(std::ceil(su.end_time / dt));
   const long snap_every = scene.run.snapshot_interval > 0 ? std::max(1L, long(std::llround(scene.run.snapshot_interval / dt))) : total;
   const long series_every = scene.run.series_interval > 0 ? std::max(1L, long(std::llround(scene.run.series_interval / dt))) : std::max(1L, total / 100);
@@ -333,16 +377,8 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
                  int(hs.n()), dt, su.timestep.fraction, su.timestep.steps_per_collision, total, Model::name().c_str(),
                  backendName(opt.backend));
   double last_snap_time = 0;
-  StepTimer timer;
   for (long s = sim.stepCount() + 1; s <= total; ++s) {
-    try {
-      timer.step(sim);
-    } catch (const GuardError& e) {
-      char msg[256];
-      std::snprintf(msg, sizeof msg, " The last good snapshot (t = %.6g s) is #%d in %s.", last_snap_time,
-                    writer.count() - 1, writer.indexPath().c_str());
-      throw GuardError(e.what() + std::string(msg));
-    }
+    loop.step(last_snap_time);
     const bool snap = s % snap_every == 0 || s == total;
     const bool ser = s % series_every == 0 || s == total;
     if (snap || ser) {
@@ -358,16 +394,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
         }
       }
     }
-    if (cadence.due(s)) {
-      checkpoint();
-      cadence.written();
-    }
-    if (stopRequested()) {
-      checkpoint();
-      throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s) +
-                        "; checkpoint written to " + ckpt_path + "; continue with: dem run --resume " + ckpt_path +
-                        " --out NEWDIR");
-    }
+    loop.afterStep(s);
     char extra[96];
     std::snprintf(extra, sizeof extra, "%.2f rev  IS %.3f", sim.time() / rev_period, last_is);
     prog.update(s, sim.time(), extra);
@@ -400,7 +427,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   j["final_kinetic_energy"] = ke.total();
   j["wall_seconds"] = wall;
   j["particle_steps_per_second"] = double(hs.n()) * double(sim.stepCount()) / std::max(wall, 1e-9);
-  j["timing"] = timingJson(timer, hs.n(), int(Exec().concurrency()), backendName(opt.backend));
+  j["timing"] = timingJson(loop.timer(), hs.n(), int(Exec().concurrency()), backendName(opt.backend));
   hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"image", "drum.png"}, {"segregation_plot", "segregation.png"}, {"final_data", "final.data"}};
@@ -421,27 +448,12 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   HostState<Sim> hs(sim.particles());
   CsvWriter series(opt.out_dir + "/series.csv", {"time", "kinetic_energy", "contacts"});
   auto row = [&]() { series.row({sim.time(), hs.kineticEnergy(), double(sim.contactCount())}); };
-  const std::string ckpt_path = opt.out_dir + "/checkpoint.h5";
-  auto checkpoint = [&]() {
-    Checkpoint c;
-    sim.save(c);
-    c.scene_text = scene.text;
-    writeCheckpoint(ckpt_path, c);
-  };
-  if (!opt.resume.empty()) {
-    sim.restore(readCheckpoint(opt.resume));
-    if (!opt.quiet)
-      std::fprintf(stderr, "[dem] resumed from %s at step %ld (t = %.6g s)\n", opt.resume.c_str(), sim.stepCount(),
-                   sim.time());
-  }
+  SteppingLoop<Sim> loop(sim, scene, opt, writer);  // resumes from --resume if given
   hs.pull(sim.particles());
   row();
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
   const double dt = sim.dt();
   const long total = long(su.steps);
-  const long ckpt_every =
-      scene.run.checkpoint_interval > 0 ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / dt))) : 0;
-  CheckpointCadence cadence(ckpt_every, scene.run.checkpoint_wall_interval);
   const long snap_every =
       scene.run.snapshot_interval > 0 ? std::max(1L, long(std::llround(scene.run.snapshot_interval / dt))) : total;
   const long series_every = scene.run.series_interval > 0
@@ -456,16 +468,8 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
                  scene.box.periodic[1] ? 'y' : '-', scene.box.periodic[2] ? 'z' : '-', dt, su.timestep.fraction,
                  su.timestep.steps_per_collision, total, Model::name().c_str(), backendName(opt.backend));
   double last_snap_time = sim.time();
-  StepTimer timer;
   for (long s = sim.stepCount() + 1; s <= total; ++s) {
-    try {
-      timer.step(sim);
-    } catch (const GuardError& e) {
-      char msg[256];
-      std::snprintf(msg, sizeof msg, " The last good snapshot (t = %.6g s) is #%d in %s.", last_snap_time,
-                    writer.count() - 1, writer.indexPath().c_str());
-      throw GuardError(e.what() + std::string(msg));
-    }
+    loop.step(last_snap_time);
     const bool snap = s % snap_every == 0 || s == total;
     const bool ser = s % series_every == 0 || s == total;
     if (snap || ser) {
@@ -476,16 +480,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
         last_snap_time = sim.time();
       }
     }
-    if (cadence.due(s)) {
-      checkpoint();
-      cadence.written();
-    }
-    if (stopRequested()) {
-      checkpoint();
-      throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s) +
-                        "; checkpoint written to " + ckpt_path + "; continue with: dem run --resume " + ckpt_path +
-                        " --out NEWDIR");
-    }
+    loop.afterStep(s);
     prog.update(s, sim.time());
   }
   hs.pull(sim.particles());
@@ -514,14 +509,14 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["kinetic_energy"] = {{"translational", ke.translational}, {"rotational", ke.rotational}};
   j["final_kinetic_energy"] = ke.total();
   j["wall_seconds"] = wall;
-  j["timing"] = timingJson(timer, hs.n(), int(Exec().concurrency()), backendName(opt.backend));
+  j["timing"] = timingJson(loop.timer(), hs.n(), int(Exec().concurrency()), backendName(opt.backend));
   hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"final_data", "final.data"}};
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] box done: %ld steps in %.3g s of stepping (%.3g particle-steps/s, %.3g ns per particle-step); outputs in %s/\n",
-                 timer.steps(), timer.seconds(), double(j["timing"]["particle_steps_per_second"]),
+                 loop.timer().steps(), loop.timer().seconds(), double(j["timing"]["particle_steps_per_second"]),
                  double(j["timing"]["ns_per_particle_step"]), opt.out_dir.c_str());
 }
 
