@@ -4,7 +4,7 @@
 #   single-precision build, `cmake --preset float && cmake --build --preset float --target dem`),
 #   DEM_PLOT=/path/to/dem_plot_csv (default: next to $DEM in bench/, or on PATH).
 # Writes results/accuracy.csv and results/accuracy.png (log-log error vs cost, one curve per knob).
-# Quick mode: fewer settings, 1 repeat, tiny drum (< 5 min on 2 idle cores); full: 3 repeats (~30 min).
+# Quick mode: fewer settings, 1 repeat, tiny drum (~1 min on 2 idle cores); full: 3 repeats (~3 min, measured 2026-12-12).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$root"
