@@ -376,7 +376,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     std::fprintf(stderr, "[dem] tumbler: %d particles, dt = %.3g s (%.2f of Rayleigh, %.1f steps per collision), %ld steps, %s, %s\n",
                  int(hs.n()), dt, su.timestep.fraction, su.timestep.steps_per_collision, total, Model::name().c_str(),
                  backendName(opt.backend));
-  double last_snap_time = 0;
+  double last_snap_time = sim.time();  // the snapshot just written (after a resume: not t = 0)
   for (long s = sim.stepCount() + 1; s <= total; ++s) {
     loop.step(last_snap_time);
     const bool snap = s % snap_every == 0 || s == total;
