@@ -45,7 +45,7 @@ struct Bed {
   WallSet none{}, drum{};
   ContactDetector<Exec> det;
   Reorderer<Exec> reo;
-  Kokkos::View<History*, mem> hist, hist_new;
+  HistoryStore<History, mem> hist, hist_new;
   Kokkos::View<index_t*, mem> inv;
   Kokkos::View<History**, mem> wall_hist0, wall_hist1, wall_scratch;
   SlotForces<mem> sf;
@@ -69,7 +69,7 @@ struct Bed {
     reo.reorder(det.cells, p);  // sort by cell, as the engine's first rebuild does
     det.detect(p, dom);
     det.detect(p, dom);         // a second (identical) list, so previousList() is valid for the remap
-    hist = Kokkos::View<History*, mem>("dem::bench::Bed::hist", det.list().n_slots);
+    hist = HistoryStore<History, mem>("dem::bench::Bed::hist", det.list().n_slots);
     sf.resize(det.list().n_slots);
     pairForces<Exec>(p, det.list(), dom, mat, model, dt, hist, sf);
     Exec().fence();

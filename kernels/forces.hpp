@@ -8,6 +8,7 @@
 
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
+#include "dem/history_store.hpp"
 #include "dem/materials.hpp"
 #include "dem/model.hpp"
 #include "dem/particles.hpp"
@@ -37,30 +38,6 @@ struct SlotForces {
     tj = Kokkos::View<real* [3], MemSpace>("dem::SlotForces::tj", cap);
   }
 };
-
-/// A slot's history read and written word by word (a History is a packed struct of reals):
-/// an aggregate copy blocks gcc's loop vectoriser, word-wise loads become gathers.
-template <class V>
-KOKKOS_FORCEINLINE_FUNCTION typename V::value_type loadHistory(const V& h, index_t s) {
-  using H = typename V::value_type;
-  static_assert(sizeof(H) % sizeof(real) == 0, "History must be made of reals");
-  constexpr int n = int(sizeof(H) / sizeof(real));
-  const real* src = reinterpret_cast<const real*>(&h(s));
-  real w[n];
-  for (int k = 0; k < n; ++k) w[k] = src[k];
-  H out;
-  __builtin_memcpy(&out, w, sizeof(H));
-  return out;
-}
-template <class V>
-KOKKOS_FORCEINLINE_FUNCTION void storeHistory(const V& h, index_t s, const typename V::value_type& v) {
-  using H = typename V::value_type;
-  constexpr int n = int(sizeof(H) / sizeof(real));
-  real w[n];
-  __builtin_memcpy(w, &v, sizeof(H));
-  real* dst = reinterpret_cast<real*>(&h(s));
-  for (int k = 0; k < n; ++k) dst[k] = w[k];
-}
 
 /// Geometry and kinematics of the pair (i, j) as the laws see it. `ai`, `aj` are lever arms.
 template <class P>
@@ -94,7 +71,7 @@ template <class Exec, class Model>
 void pairForces(const Particles<typename Exec::memory_space>& p,
                 const ContactList<typename Exec::memory_space>& cl, const Domain& dom,
                 const MaterialTable<typename Exec::memory_space>& mat, const Model& model, real dt,
-                const Kokkos::View<typename Model::History*, typename Exec::memory_space>& hist,
+                const HistoryStore<typename Model::History, typename Exec::memory_space>& hist,
                 const SlotForces<typename Exec::memory_space>& out) {
   const auto first = cl.first;
   const auto second = cl.second;
@@ -117,10 +94,10 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
           real ai, aj;
           const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
           typename Model::History hs;
-          if constexpr (Model::has_history) hs = loadHistory(h, s);
+          if constexpr (Model::has_history) hs = h.load(s);
           const int si = pt.species(i), sj = pt.species(j);
           const ContactForce cf = model.evaluate(mt(si, sj), c, PairInfo{si, sj, pt.radius(i), pt.radius(j)}, hs);
-          if constexpr (Model::has_history) storeHistory(h, s, hs);
+          if constexpr (Model::has_history) h.store(s, hs);
           const Vec3 F = cf.Ft - cf.Fn * c.n;
           const Vec3 nxFt = cross(c.n, cf.Ft);
           store3(of, s, F);

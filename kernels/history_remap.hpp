@@ -12,20 +12,21 @@
 #include <type_traits>
 
 #include "dem/contact_list.hpp"
+#include "dem/history_store.hpp"
 #include "dem/types.hpp"
 #include "kernels/reorder.hpp"
 
 namespace dem {
 
-/// new_hist is (re)allocated to new_list.n_slots when its extent differs (ping-pong two Views to
+/// new_hist is (re)allocated to new_list.n_slots when its size differs (ping-pong two Views to
 /// avoid allocation); inv_scratch holds the gid -> old index map and is grown as needed.
 template <class Exec, class History>
 void remapHistory(const ContactList<typename Exec::memory_space>& old_list,
-                  const Kokkos::View<History*, typename Exec::memory_space>& old_hist,
+                  const HistoryStore<History, typename Exec::memory_space>& old_hist,
                   const Kokkos::View<gid_t*, typename Exec::memory_space>& old_gid,
                   const ContactList<typename Exec::memory_space>& new_list,
                   const Kokkos::View<gid_t*, typename Exec::memory_space>& new_gid,
-                  Kokkos::View<History*, typename Exec::memory_space>& new_hist,
+                  HistoryStore<History, typename Exec::memory_space>& new_hist,
                   Kokkos::View<index_t*, typename Exec::memory_space>& inv_scratch) {
   static_assert(std::is_trivially_copyable_v<History>, "dem::remapHistory: History must be trivially copyable");
   if constexpr (std::is_empty_v<History>) {
@@ -34,9 +35,8 @@ void remapHistory(const ContactList<typename Exec::memory_space>& old_list,
     using Mem = typename Exec::memory_space;
     using Range = Kokkos::RangePolicy<Exec>;
     const index_t n_old = old_list.n_particles, ns = new_list.n_slots;
-    if (new_hist.extent(0) != size_t(ns))
-      new_hist = Kokkos::View<History*, Mem>(
-          detail::noInit("dem::remapHistory::history"), ns);
+    if (new_hist.size() != ns)
+      new_hist = HistoryStore<History, Mem>::uninitialised("dem::remapHistory::history", ns);
     if (inv_scratch.extent(0) < size_t(n_old))
       inv_scratch = Kokkos::View<index_t*, Mem>(
           detail::noInit("dem::remapHistory::inverse"), n_old);
@@ -48,7 +48,7 @@ void remapHistory(const ContactList<typename Exec::memory_space>& old_list,
     const auto ooff = old_list.offsets, osec = old_list.second;
     const auto nfirst = new_list.first, nsec = new_list.second;
     const auto out = new_hist;
-    const bool have_old = old_list.n_slots > 0 && old_hist.extent(0) >= size_t(old_list.n_slots);
+    const bool have_old = old_list.n_slots > 0 && old_hist.size() >= old_list.n_slots;
     Kokkos::parallel_for("dem::remapHistory::slots", Range(0, ns).set_chunk_size(256),
                          KOKKOS_LAMBDA(const index_t s) {
                            History h{};
@@ -58,14 +58,14 @@ void remapHistory(const ContactList<typename Exec::memory_space>& old_list,
                              const index_t a = oi < oj ? oi : oj, b = oi < oj ? oj : oi;
                              for (index_t q = ooff(a); q < ooff(a + 1); ++q) {
                                if (osec(q) == b) {
-                                 h = old_hist(q);
+                                 h = old_hist.load(q);
                                  if (oi > oj) h.flip();
                                  break;
                                }
                                if (osec(q) > b) break;  // rows are sorted
                              }
                            }
-                           out(s) = h;
+                           out.store(s, h);
                          });
     Exec().fence();
   }

@@ -13,6 +13,7 @@
 #include "checkpoint.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
+#include "dem/history_store.hpp"
 #include "dem/materials.hpp"
 #include "dem/model.hpp"
 #include "dem/particles.hpp"
@@ -178,7 +179,16 @@ class Simulation {
     i64("contacts/build_id", det_.gid(), size_t(p_.n));
     f64("contacts/x_ref", det_.xRef());
     if constexpr (Model::has_history) {
-      raw("history/pairs", hist_);
+      // The file keeps one History struct after another (the layout of "history/walls"), so a
+      // checkpoint does not depend on how the engine stores the columns in memory.
+      auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), hist_.w);
+      const HistoryStore<History, Kokkos::HostSpace> host(hw);
+      std::vector<std::uint8_t>& out = c.bytes["history/pairs"];
+      out.resize(size_t(cl_.n_slots) * sizeof(History));
+      for (index_t q = 0; q < cl_.n_slots; ++q) {
+        const History h = host.load(q);
+        std::memcpy(out.data() + size_t(q) * sizeof(History), static_cast<const void*>(&h), sizeof(History));
+      }
       raw("history/walls", wall_hist_);
     }
     const auto* wb = reinterpret_cast<const std::uint8_t*>(&walls_);
@@ -228,19 +238,30 @@ class Simulation {
                  idx("contacts/tr_offsets"), idx("contacts/tr_slots"), bgid, xref, long(c.builds));
     cl_ = det_.list();
     if constexpr (Model::has_history) {
-      auto raw = [&](const std::string& k, auto& v, size_t n0, size_t n1) {
-        using V = std::decay_t<decltype(v)>;
-        const auto& src = need(c.bytes, k);
-        if constexpr (V::rank == 1) v = V("dem::History::pairs", n0);
-        else v = V("dem::History::walls", n0, n1);
-        auto h = Kokkos::create_mirror_view(v);
-        if (src.size() != h.span() * sizeof(typename V::value_type))
-          throw std::runtime_error("checkpoint " + k + " does not match this build's history layout");
-        std::memcpy(static_cast<void*>(h.data()), src.data(), src.size());
-        Kokkos::deep_copy(v, h);
+      const auto layoutError = [](const std::string& k) {
+        return std::runtime_error("checkpoint " + k + " does not match this build's history layout");
       };
-      raw("history/pairs", hist_, size_t(cl_.n_slots), 0);
-      raw("history/walls", wall_hist_, size_t(n), size_t(walls_.count()));
+      {
+        const auto& src = need(c.bytes, "history/pairs");
+        if (src.size() != size_t(cl_.n_slots) * sizeof(History)) throw layoutError("history/pairs");
+        hist_ = HistoryStore<History, mem>("dem::History::pairs", cl_.n_slots);
+        auto hw = Kokkos::create_mirror_view(hist_.w);
+        const HistoryStore<History, Kokkos::HostSpace> host(hw);
+        for (index_t q = 0; q < cl_.n_slots; ++q) {
+          History h;
+          std::memcpy(static_cast<void*>(&h), src.data() + size_t(q) * sizeof(History), sizeof(History));
+          host.store(q, h);
+        }
+        Kokkos::deep_copy(hist_.w, hw);
+      }
+      {
+        const auto& src = need(c.bytes, "history/walls");
+        wall_hist_ = View<History**>("dem::History::walls", n, walls_.count());
+        auto h = Kokkos::create_mirror_view(wall_hist_);
+        if (src.size() != h.span() * sizeof(History)) throw layoutError("history/walls");
+        std::memcpy(static_cast<void*>(h.data()), src.data(), src.size());
+        Kokkos::deep_copy(wall_hist_, h);
+      }
     }
     const auto& wb = need(c.bytes, "walls");
     if (wb.size() != sizeof(WallSet)) throw std::runtime_error("checkpoint walls do not match this build");
@@ -255,7 +276,7 @@ class Simulation {
   const Particles<mem>& particles() const { return p_; }
   Particles<mem>& particles() { return p_; }
   const ContactList<mem>& contacts() const { return cl_; }
-  const View<History*>& history() const { return hist_; }
+  const HistoryStore<History, mem>& history() const { return hist_; }
   const View<History**>& wallHistory() const { return wall_hist_; }
   WallSet& walls() { return walls_; }
   const Domain& domain() const { return dom_; }
@@ -359,7 +380,7 @@ class Simulation {
     det_.detect(p_, dom_);
     if constexpr (Model::has_history) {
       if (rebuilds_ == 0) {
-        hist_ = View<History*>("dem::History::pairs", det_.list().n_slots);
+        hist_ = HistoryStore<History, mem>("dem::History::pairs", det_.list().n_slots);
       } else {
         remapHistory<Exec>(det_.previousList(), hist_, det_.previousGid(), det_.list(), det_.gid(), hist_spare_, inv_);
         std::swap(hist_, hist_spare_);
@@ -388,7 +409,7 @@ class Simulation {
   ContactDetector<Exec> det_;
   Reorderer<Exec> reo_;
   ContactList<mem> cl_;
-  View<History*> hist_, hist_spare_;
+  HistoryStore<History, mem> hist_, hist_spare_;
   View<History**> wall_hist_, wall_scratch_;
   View<index_t*> inv_;
   SlotForces<mem> slot_forces_;

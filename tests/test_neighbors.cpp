@@ -246,11 +246,11 @@ TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
     ContactDetector<Exec> det(skin);
     det.build(p, d);
     const auto& L0 = det.list();
-    Kokkos::View<TestHist*, Mem> h0("h0", L0.n_slots);
+    HistoryStore<TestHist, Mem> h0("h0", L0.n_slots);
     std::map<std::pair<gid_t, gid_t>, int> old_pairs;  // (g_first, g_second) of old slots
     for (index_t s = 0; s < L0.n_slots; ++s) {
       const gid_t ga = p.gid(L0.first(s)), gb = p.gid(L0.second(s));
-      h0(s) = histOf(ga, gb);
+      h0.store(s, histOf(ga, gb));
       old_pairs[{ga, gb}] = 1;
     }
     // Perturb by up to ~0.25 (many contacts made and broken), then rebuild with a reorder.
@@ -282,11 +282,11 @@ TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
     // The patched cell list gives the same contacts as a fresh oracle on the reordered state.
     expectSameList(det.list(), bruteForceContactList<Mem>(p.x, p.radius, p.n, d, skin));
 
-    Kokkos::View<TestHist*, Mem> h1;
+    HistoryStore<TestHist, Mem> h1;
     Kokkos::View<index_t*, Mem> inv;
     remapHistory<Exec, TestHist>(det.previousList(), h0, det.previousGid(), det.list(), det.gid(), h1, inv);
     const auto& L1 = det.list();
-    ASSERT_EQ(h1.extent(0), size_t(L1.n_slots));
+    ASSERT_EQ(h1.size(), L1.n_slots);
     int kept = 0, flipped = 0, fresh = 0;
     for (index_t s = 0; s < L1.n_slots; ++s) {
       const gid_t gi = p.gid(L1.first(s)), gj = p.gid(L1.second(s));
@@ -301,10 +301,11 @@ TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
       } else {
         ++fresh;
       }
-      EXPECT_EQ(h1(s).t.x, e.t.x);
-      EXPECT_EQ(h1(s).t.y, e.t.y);
-      EXPECT_EQ(h1(s).t.z, e.t.z);
-      EXPECT_EQ(h1(s).s, e.s);
+      const TestHist got = h1.load(s);
+      EXPECT_EQ(got.t.x, e.t.x);
+      EXPECT_EQ(got.t.y, e.t.y);
+      EXPECT_EQ(got.t.z, e.t.z);
+      EXPECT_EQ(got.s, e.s);
     }
     EXPECT_GT(kept, 100);  // the scenario exercises all three cases
     EXPECT_GT(flipped, 100);
@@ -312,10 +313,11 @@ TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
     EXPECT_LT(L1.n_slots, L0.n_slots + fresh + 1);  // some old contacts were broken, too
 
     // Empty history: nothing allocated.
-    Kokkos::View<NoHistory*, Mem> e0, e1;
+    HistoryStore<NoHistory, Mem> e0, e1;
     Kokkos::View<index_t*, Mem> inv2;
     remapHistory<Exec, NoHistory>(det.previousList(), e0, det.previousGid(), det.list(), det.gid(), e1, inv2);
     EXPECT_EQ(e1.data(), nullptr);
+    EXPECT_EQ(e1.size(), 0);
     EXPECT_EQ(inv2.data(), nullptr);
   }
 }
