@@ -23,7 +23,10 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # -fno-math-errno lets sqrt vectorise without changing IEEE results (unlike -ffast-math).
-add_compile_options(-Wall -Wextra -fno-math-errno)
+# -fno-trapping-math: the engine never enables floating-point traps nor reads the exception
+# flags (non-finite values are found by explicit guards), so comparisons and divisions may be
+# if-converted; results are unchanged, and the branch-free laws of the pair pass vectorise.
+add_compile_options(-Wall -Wextra -fno-math-errno -fno-trapping-math)
 # `omp simd` loops (DEM_SIMD in kernels/forces.hpp) vectorise in every build, Serial-only included.
 add_compile_options(-fopenmp-simd)
 add_compile_definitions(DEM_OPENMP_SIMD)

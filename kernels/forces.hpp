@@ -66,8 +66,117 @@ KOKKOS_FORCEINLINE_FUNCTION ContactState pairState(const P& p, const Domain& dom
   return c;
 }
 
+/// The minimum image of Domain::separation without branches, for the vectorised pair pass: per
+/// axis the period L and half-period hL, hL = inf on a non-periodic axis (no shift applies). One
+/// shift is what the engine needs (positions are wrapped at every rebuild and move less than the
+/// skin in between); a pair still farther than hL after it counts as a failure and the caller
+/// evaluates it through Domain::separation.
+struct PairImage {
+  double L[3], hL[3];
+  KOKKOS_FORCEINLINE_FUNCTION explicit PairImage(const Domain& dom) {
+    for (int k = 0; k < 3; ++k) {
+      L[k] = dom.periodic[k] ? dom.hi[k] - dom.lo[k] : 0.0;
+      hL[k] = dom.periodic[k] ? 0.5 * (dom.hi[k] - dom.lo[k]) : __builtin_inf();
+    }
+  }
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 separation(const double a[3], const double b[3], FastStatus& st) const {
+    double d[3];
+    for (int k = 0; k < 3; ++k) {
+      const double r = b[k] - a[k];
+      const double r1 = r > hL[k] ? r - L[k] : (r < -hL[k] ? r + L[k] : r);
+      st.require(!((r1 > hL[k]) | (r1 < -hL[k])));
+      d[k] = r1;
+    }
+    return {real(d[0]), real(d[1]), real(d[2])};
+  }
+};
+
+/// pairState() from a separation vector, without branches (the vectorised pair pass).
+template <class P>
+KOKKOS_FORCEINLINE_FUNCTION ContactState pairStateFast(const P& p, const PairImage& img, index_t i, index_t j,
+                                                       real dt, real& ai, real& aj, FastStatus& st) {
+  const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
+  const double xj[3] = {p.x(j, 0), p.x(j, 1), p.x(j, 2)};
+  const Vec3 d = img.separation(xi, xj, st);
+  const real dist = norm(d);
+  const real ri = p.radius(i), rj = p.radius(j);
+  ContactState c;
+  const bool apart = dist > real(0);
+  const Vec3 u = d / (apart ? dist : real(1));
+  c.n = {apart ? u.x : real(1), apart ? u.y : real(0), apart ? u.z : real(0)};
+  c.overlap = ri + rj - dist;
+  ai = ri - real(0.5) * c.overlap;
+  aj = rj - real(0.5) * c.overlap;
+  const Vec3 vi = load3(p.v, i), vj = load3(p.v, j);
+  const Vec3 wi = load3(p.w, i), wj = load3(p.w, j);
+  const Vec3 vrel = (vi + cross(wi, ai * c.n)) - (vj + cross(wj, -aj * c.n));
+  c.overlap_rate = dot(vi - vj, c.n);
+  c.vt = tangential(vrel, c.n);
+  c.R_star = ri * rj / (ri + rj);
+  const real mi = p.mass(i), mj = p.mass(j);
+  c.m_star = mi * mj / (mi + mj);
+  c.dt = dt;
+  return c;
+}
+
+/// One slot of the pair pass through the laws' branch-free forms (Model::has_fast_path).
+/// Writes the slot's forces and new history, or, where a law or the image gave up, leaves the
+/// history untouched and returns a non-zero failure count (the caller re-evaluates the slot
+/// with pairSlot()).
+template <class P, class MT, class Model, class IV, class H, class FV>
+KOKKOS_FORCEINLINE_FUNCTION real pairSlotFast(const P& pt, const PairImage& img, const MT& mt, const Model& model,
+                                              real dt, const IV& first, const IV& second, const H& h,
+                                              const FV& of, const FV& oti, const FV& otj, index_t s) {
+  const index_t i = first(s), j = second(s);
+  FastStatus st;
+  real ai, aj;
+  const ContactState c = pairStateFast(pt, img, i, j, dt, ai, aj, st);
+  const typename Model::History h_old = h.load(s);
+  typename Model::History hs = h_old;
+  const ContactForce cf = model.evaluateFast(mt(pt.species(i), pt.species(j)), c, hs, st);
+  if constexpr (Model::has_history) {
+    // Word-wise select: the old history stays where the slot will be re-evaluated.
+    constexpr int nw = int(sizeof(hs) / sizeof(real));
+    real wn[nw], wo[nw];
+    __builtin_memcpy(wn, static_cast<const void*>(&hs), sizeof(hs));
+    __builtin_memcpy(wo, static_cast<const void*>(&h_old), sizeof(hs));
+    for (int k = 0; k < nw; ++k) wn[k] = st.failed == real(0) ? wn[k] : wo[k];
+    __builtin_memcpy(static_cast<void*>(&hs), wn, sizeof(hs));
+    h.store(s, hs);
+  }
+  const Vec3 F = cf.Ft - cf.Fn * c.n;
+  const Vec3 nxFt = cross(c.n, cf.Ft);
+  store3(of, s, F);
+  store3(oti, s, ai * nxFt);
+  store3(otj, s, aj * nxFt);
+  return st.failed;
+}
+
+/// One slot of the pair pass through the reference laws.
+template <class P, class MT, class Model, class IV, class H, class FV>
+KOKKOS_FORCEINLINE_FUNCTION void pairSlot(const P& pt, const Domain& dom, const MT& mt, const Model& model, real dt,
+                                          const IV& first, const IV& second, const H& h, const FV& of,
+                                          const FV& oti, const FV& otj, index_t s) {
+  const index_t i = first(s), j = second(s);
+  real ai, aj;
+  const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
+  typename Model::History hs;
+  if constexpr (Model::has_history) hs = h.load(s);
+  const int si = pt.species(i), sj = pt.species(j);
+  const ContactForce cf = model.evaluate(mt(si, sj), c, PairInfo{si, sj, pt.radius(i), pt.radius(j)}, hs);
+  if constexpr (Model::has_history) h.store(s, hs);
+  const Vec3 F = cf.Ft - cf.Fn * c.n;
+  const Vec3 nxFt = cross(c.n, cf.Ft);
+  store3(of, s, F);
+  store3(oti, s, ai * nxFt);
+  store3(otj, s, aj * nxFt);
+}
+
+/// Which form of the laws the pair pass uses: Auto = the branch-free form where the model has one.
+enum class PairPath { Auto, Reference };
+
 /// Pass 1: per-slot forces and history update.
-template <class Exec, class Model>
+template <class Exec, class Model, PairPath Path = PairPath::Auto>
 void pairForces(const Particles<typename Exec::memory_space>& p,
                 const ContactList<typename Exec::memory_space>& cl, const Domain& dom,
                 const MaterialTable<typename Exec::memory_space>& mat, const Model& model, real dt,
@@ -84,25 +193,31 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
   // same per-slot code either way, so results do not depend on the chunking.
   const index_t n_slots = cl.n_slots;
   const index_t n_chunks = (n_slots + pair_chunk - 1) / pair_chunk;
+  const PairImage image(dom);
   Kokkos::parallel_for(
       "dem::Forces::pairs", Kokkos::RangePolicy<Exec>(0, n_chunks), KOKKOS_LAMBDA(const index_t chunk) {
         const index_t b = chunk * pair_chunk;
         const index_t e = b + pair_chunk < n_slots ? b + pair_chunk : n_slots;
-        DEM_SIMD
-        for (index_t s = b; s < e; ++s) {
-          const index_t i = first(s), j = second(s);
-          real ai, aj;
-          const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
-          typename Model::History hs;
-          if constexpr (Model::has_history) hs = h.load(s);
-          const int si = pt.species(i), sj = pt.species(j);
-          const ContactForce cf = model.evaluate(mt(si, sj), c, PairInfo{si, sj, pt.radius(i), pt.radius(j)}, hs);
-          if constexpr (Model::has_history) h.store(s, hs);
-          const Vec3 F = cf.Ft - cf.Fn * c.n;
-          const Vec3 nxFt = cross(c.n, cf.Ft);
-          store3(of, s, F);
-          store3(oti, s, ai * nxFt);
-          store3(otj, s, aj * nxFt);
+        if constexpr (Model::has_fast_path && Path == PairPath::Auto) {
+          // Branch-free laws: gcc if-converts and vectorises this loop (8 slots per AVX-512
+          // instruction), which hides the latency of the law's divisions and roots. Loop
+          // invariants are copied into locals (loads through the closure inside the loop are
+          // data references the vectoriser rejects); the body is a force-inlined function
+          // (references into its locals would otherwise become per-lane arrays). Slots where a
+          // law gave up (extreme magnitudes, far periodic images: never in a sane run) are
+          // re-evaluated by the reference laws from their untouched history, in slot order.
+          const real dt_l = dt;
+          const PairImage img = image;
+          const Model model_l = model;
+          real failed[pair_chunk];
+          DEM_SIMD
+          for (index_t s = b; s < e; ++s)
+            failed[s - b] = pairSlotFast(pt, img, mt, model_l, dt_l, first, second, h, of, oti, otj, s);
+          for (index_t s = b; s < e; ++s)
+            if (failed[s - b] != real(0)) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
+        } else {
+          DEM_SIMD
+          for (index_t s = b; s < e; ++s) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
         }
       });
 }

@@ -36,6 +36,17 @@ struct ContactState {
   real dt = 0;            ///< time step [s]
 };
 
+/// What the branch-free law forms (`forceFast`, see include/dem/model.hpp) report: how many
+/// checks failed, i.e. where the fast form gave up and the reference law must evaluate the
+/// slot. A real rather than a bool so that it stays an ordinary vector value in the vectorised
+/// pair pass (gcc 12 cannot vectorise selects between AVX-512 mask registers).
+struct FastStatus {
+  real failed = 0;
+  /// Count a failure unless c holds.
+  KOKKOS_FORCEINLINE_FUNCTION void require(bool c) { failed += c ? real(0) : real(1); }
+  KOKKOS_FORCEINLINE_FUNCTION bool ok() const { return failed == real(0); }
+};
+
 /// An empty history for laws that keep none.
 struct NoHistory {
   KOKKOS_FORCEINLINE_FUNCTION void flip() {}

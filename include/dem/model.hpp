@@ -112,6 +112,23 @@ struct TangentialTakesPair<L, std::void_t<decltype(std::declval<const L&>().forc
                                   0, 0, std::declval<const PairMaterial&>(), std::declval<const ContactState&>(),
                                   real(0), std::declval<typename L::History&>()))>> : std::true_type {};
 
+/// A law may also come in a branch-free form, `forceFast(..., bool& ok)`: the same law written
+/// with selects instead of branches, so that the pair pass over many slots vectorises. It may give
+/// up on rare inputs (extreme magnitudes) by counting a failure in FastStatus; the caller then
+/// evaluates that slot with the reference `force()` from its unchanged history.
+template <class L, class = void>
+struct HasFastNormal : std::false_type {};
+template <class L>
+struct HasFastNormal<L, std::void_t<decltype(std::declval<const L&>().forceFast(
+                            std::declval<const PairMaterial&>(), std::declval<const ContactState&>(),
+                            std::declval<typename L::History&>(), std::declval<FastStatus&>()))>> : std::true_type {};
+template <class L, class = void>
+struct HasFastTangential : std::false_type {};
+template <class L>
+struct HasFastTangential<L, std::void_t<decltype(std::declval<const L&>().forceFast(
+                                std::declval<const PairMaterial&>(), std::declval<const ContactState&>(), real(0),
+                                std::declval<typename L::History&>(), std::declval<FastStatus&>()))>> : std::true_type {};
+
 template <class Normal, class Tangential, class... Cohesion>
 struct Model {
   using normal_law = Normal;
@@ -121,6 +138,8 @@ struct Model {
                               typename cohesion_list::History>;
   static constexpr bool has_history = !std::is_empty_v<History>;
   static constexpr bool is_dry = sizeof...(Cohesion) == 0;
+  /// Dry models whose laws both have a branch-free form run the vectorised pair pass.
+  static constexpr bool has_fast_path = is_dry && HasFastNormal<Normal>::value && HasFastTangential<Tangential>::value;
   static_assert(std::is_trivially_copyable_v<History>, "contact history must be trivially copyable");
   static_assert(std::is_trivially_copyable_v<Normal> && std::is_trivially_copyable_v<Tangential>,
                 "contact laws must be trivially copyable value types (captured by kernels)");
@@ -154,6 +173,23 @@ struct Model {
     return f;
   }
 
+  /// evaluate() through the laws' branch-free forms (has_fast_path models only). Where a law
+  /// gave up (st.ok() false) `h` is not meaningful and the slot must be re-evaluated.
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce evaluateFast(const PairMaterial& mat, const ContactState& c,
+                                                        History& h, FastStatus& st) const {
+    static_assert(has_fast_path, "evaluateFast needs a dry model whose laws have forceFast");
+    auto hd = h.first();
+    auto hn = hd.first();
+    auto ht = hd.second();
+    ContactForce f;
+    f.Fn = normal.forceFast(mat, c, hn, st);
+    f.Ft = tangential.forceFast(mat, c, f.Fn, ht, st);
+    if constexpr (!std::is_empty_v<typename Normal::History>) hd.first() = hn;
+    if constexpr (!std::is_empty_v<typename Tangential::History>) hd.second() = ht;
+    if constexpr (!std::is_empty_v<decltype(hd)>) h.first() = hd;
+    return f;
+  }
+
   /// Largest surface gap at which any part acts for this pair (0 for a dry model).
   KOKKOS_FORCEINLINE_FUNCTION real range(const PairInfo& p) const {
     real r = cohesion.range(p);
@@ -175,6 +211,9 @@ struct NoTangential {
   using History = NoHistory;
   static constexpr const char* name = "frictionless";
   KOKKOS_FORCEINLINE_FUNCTION Vec3 force(const PairMaterial&, const ContactState&, real, History&) const {
+    return zero3();
+  }
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 forceFast(const PairMaterial&, const ContactState&, real, History&, FastStatus&) const {
     return zero3();
   }
 };

@@ -21,6 +21,11 @@ struct HertzNormal {
     if (!(c.overlap > real(0))) return real(0);
     return hertzStiffness(m.E_star, c.R_star) * math::pow32(c.overlap);
   }
+  /// The same law without branches (selects only), for the vectorised pair pass; never fails.
+  KOKKOS_FORCEINLINE_FUNCTION real forceFast(const PairMaterial& m, const ContactState& c, History&, FastStatus&) const {
+    const real F = hertzStiffness(m.E_star, c.R_star) * math::pow32(c.overlap);
+    return c.overlap > real(0) ? F : real(0);
+  }
 };
 
 }  // namespace dem

@@ -53,6 +53,40 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 coulombCap(Vec3 F, real muN, Vec3 ds) {
   return -muN * safeUnit(ds);
 }
 
+// Branch-free forms of the helpers above for the vectorised pair pass (forceFast of the laws):
+// the same arithmetic, in the same order, with selects instead of branches. They clear `ok` where
+// the reference takes its rescaled path for extreme magnitudes (|v|^2 outside [1e-280, 1e280]);
+// the caller then re-evaluates with the reference law. Conditions are combined with & and |
+// (not && and ||), so that they stay plain masks for the vectoriser.
+
+/// rotateOntoPlane() without branches.
+KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateOntoPlaneFast(Vec3 F, Vec3 n) {
+  const real T2 = norm2(F);
+  const Vec3 P = tangential(F, n);
+  const real P2 = norm2(P);
+  const bool turn = (T2 > real(0)) & (P2 > real(0));
+  const Vec3 R = P * math::sqrt(T2 / (turn ? P2 : real(1)));
+  return {turn ? R.x : real(0), turn ? R.y : real(0), turn ? R.z : real(0)};
+}
+
+/// |v| = safeNorm(v) where |v|^2 is representable (or v = 0); otherwise counts a failure.
+KOKKOS_FORCEINLINE_FUNCTION real normFast(Vec3 v, FastStatus& st) {
+  constexpr real lo = sizeof(real) == 8 ? real(1e-280) : real(1e-34);
+  constexpr real hi = sizeof(real) == 8 ? real(1e280) : real(1e34);
+  const real n2 = norm2(v);
+  const bool zero = (v.x == real(0)) & (v.y == real(0)) & (v.z == real(0));
+  st.require(((n2 > lo) & (n2 < hi)) | zero);
+  return math::sqrt(n2);
+}
+
+/// coulombCap() without branches (fails where the reference needs its overflow path).
+KOKKOS_FORCEINLINE_FUNCTION Vec3 coulombCapFast(Vec3 F, real muN, FastStatus& st) {
+  const real T = normFast(F, st);
+  const bool cap = T > muN;
+  const Vec3 C = (F / (cap ? T : real(1))) * muN;
+  return {cap ? C.x : F.x, cap ? C.y : F.y, cap ? C.z : F.z};
+}
+
 /// Mindlin's initial tangential stiffness k_t0 = 8 G* sqrt(R* alpha) [N/m].
 KOKKOS_FORCEINLINE_FUNCTION real mindlinStiffness(real G_star, real R_star, real alpha) {
   return real(8) * G_star * math::sqrt(math::max(R_star * alpha, real(0)));
@@ -79,6 +113,19 @@ struct LinearCoulombTangential {
     const real kt = detail::mindlinStiffness(m.G_star, c.R_star, c.overlap);
     const Vec3 ds = tangential(c.vt, c.n) * c.dt;
     h.Ft = detail::coulombCap(detail::rotateOntoPlane(h.Ft, c.n) - kt * ds, muN, ds);
+    return h.Ft;
+  }
+  /// force() without branches (see Model::evaluateFast); fails on overflowing forces.
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 forceFast(const PairMaterial& m, const ContactState& c, real Fn, History& h,
+                                             FastStatus& st) const {
+    const real muN = m.mu * Fn;
+    const bool active = (muN > real(0)) & (c.overlap > real(0));
+    const real kt = detail::mindlinStiffness(m.G_star, c.R_star, c.overlap);
+    const Vec3 ds = tangential(c.vt, c.n) * c.dt;
+    FastStatus local;
+    const Vec3 F = detail::coulombCapFast(detail::rotateOntoPlaneFast(h.Ft, c.n) - kt * ds, muN, local);
+    st.failed += active ? local.failed : real(0);
+    h.Ft = {active ? F.x : real(0), active ? F.y : real(0), active ? F.z : real(0)};
     return h.Ft;
   }
 };

@@ -110,6 +110,67 @@ struct MindlinTangential {
     h = History{F_new, Fs, Fn, d};
     return F_new;
   }
+
+  /// force() without branches, for the vectorised pair pass (Model::evaluateFast): the same
+  /// steps and arithmetic, each alternative computed and the result selected. Fails where
+  /// force() would take a rescaled path for extreme magnitudes (then the caller re-evaluates
+  /// with force() from the unchanged history). Tested against force() in tests/test_laws.cpp.
+  KOKKOS_FORCEINLINE_FUNCTION Vec3 forceFast(const PairMaterial& m, const ContactState& c, real Fn, History& h,
+                                             FastStatus& st) const {
+    const real muN = m.mu * Fn;
+    const bool active = (muN > real(0)) & (c.overlap > real(0));
+    const real k0 = detail::mindlinStiffness(m.G_star, c.R_star, c.overlap);
+    const Vec3 ds = tangential(c.vt, c.n) * c.dt;
+    FastStatus local;
+
+    Vec3 F = detail::rotateOntoPlaneFast(h.Ft, c.n);
+    real T = detail::normFast(F, local);
+    real Fs = h.F_star;
+    const bool rescale = (h.Fn_prev > real(0)) & (Fs != real(0));
+    Fs = rescale ? Fs * (Fn / (rescale ? h.Fn_prev : real(1))) : Fs;
+    Fs = math::clamp(Fs, -muN, muN);
+    real d = h.dir < real(0) ? real(-1) : real(1);
+    const bool over = T > muN;
+    const Vec3 Fc = (F / (over ? T : real(1))) * muN;
+    F = {over ? Fc.x : F.x, over ? Fc.y : F.y, over ? Fc.z : F.z};
+    T = over ? muN : T;
+    const bool virgin = !(T > real(0));
+    // e = F / T, or on virgin loading safeUnit(-ds): (-ds / s) / |-ds / s|, s = max |ds_k|.
+    const real s = math::max(math::abs(ds.x), math::max(math::abs(ds.y), math::abs(ds.z)));
+    const bool s_ok = (s > real(0)) & (s <= math::finiteMax<real>());
+    const Vec3 base = virgin ? -ds : F;
+    const bool e_zero = virgin & !s_ok;
+    const Vec3 wv = base / (virgin & s_ok ? s : real(1));
+    const real len = virgin ? norm(wv) : T;
+    const Vec3 ev = wv / (e_zero ? real(1) : len);
+    const Vec3 e = {e_zero ? real(0) : ev.x, e_zero ? real(0) : ev.y, e_zero ? real(0) : ev.z};
+    Fs = virgin ? real(0) : Fs;
+    d = virgin ? real(1) : d;
+
+    const real s_e = dot(ds, e);
+    const real d_new = s_e < real(0) ? real(1) : (s_e > real(0) ? real(-1) : d);
+    Fs = d_new != d ? T : Fs;
+    d = d_new;
+
+    const real D = muN - d * Fs;
+    const bool Dp = D > real(0);
+    const real iD = real(1) / (Dp ? D : real(1));
+    const real u0 = math::clamp(real(1) - d * (T - Fs) * iD, real(0), real(1));
+    const real w = math::max(math::cbrtPositive(u0 * u0) - real(2) / real(3) * k0 * math::abs(s_e) * iD, real(0));
+    const real T_new = Dp ? T + d * D * (u0 - math::pow32(w)) : T;
+    const Vec3 dp = tangential(ds - s_e * e, c.n);
+    const Vec3 ds_perp = {virgin ? real(0) : dp.x, virgin ? real(0) : dp.y, virgin ? real(0) : dp.z};
+    const Vec3 F_new = detail::coulombCapFast(T_new * e - k0 * ds_perp, muN, local);
+    const bool through_zero = dot(F_new, e) < real(0);
+    Fs = through_zero ? -Fs : Fs;
+    d = through_zero ? -d : d;
+
+    st.failed += active ? local.failed : real(0);
+    const real z = real(0);
+    h = History{{active ? F_new.x : z, active ? F_new.y : z, active ? F_new.z : z},
+                active ? Fs : z, active ? Fn : z, active ? d : z};
+    return h.Ft;
+  }
 };
 
 }  // namespace dem

@@ -74,6 +74,39 @@ struct ThorntonNormal {
     if (!(elastic > real(0))) return real(0);
     return hertzStiffness(m.E_star, h.R_p) * math::pow32(elastic);
   }
+
+  /// force() without branches, for the vectorised pair pass: every path is computed and the
+  /// result selected (same arithmetic as force() on the path it takes). Never fails.
+  KOKKOS_FORCEINLINE_FUNCTION real forceFast(const PairMaterial& m, const ContactState& c, History& h,
+                                             FastStatus&) const {
+    const real alpha = c.overlap;
+    const bool in = alpha > real(0);
+    const bool plastic_model = m.yield_stress > real(0);
+    const real kn = hertzStiffness(m.E_star, c.R_star);
+    const real F_el = kn * math::pow32(alpha);
+    // Virgin loading curve (alpha >= alpha_max): elastic below alpha_y, plastic above.
+    const real alpha_y = thorntonYieldOverlap(m.E_star, c.R_star, m.yield_stress);
+    const bool yielded = !(alpha <= alpha_y);
+    const real F_y = kn * math::pow32(alpha_y);
+    const real F_pl = F_y + real(math::pi) * m.yield_stress * c.R_star * (alpha - alpha_y);
+    const real f = F_pl / (yielded ? F_y : real(1));
+    const real g = (real(2) * f + real(1)) / real(3);
+    const real sg = math::sqrt(g);
+    const real F_load = yielded ? F_pl : F_el;
+    const real Rp_load = yielded ? c.R_star * (g / f) * sg : c.R_star;
+    const real ap_load = yielded ? alpha - alpha_y * f / sg : real(0);
+    // Unloading / reloading below alpha_max.
+    const real elastic = alpha - h.alpha_p;
+    const real F_un = elastic > real(0) ? hertzStiffness(m.E_star, h.R_p) * math::pow32(elastic) : real(0);
+    const bool loading = alpha >= h.alpha_max;
+    const bool update = in & plastic_model & loading;
+    const real F = !in ? real(0) : (!plastic_model ? F_el : (loading ? F_load : F_un));
+    h.alpha_max = update ? alpha : (in ? h.alpha_max : real(0));
+    h.F_max = update ? F_load : (in ? h.F_max : real(0));
+    h.R_p = update ? Rp_load : (in ? h.R_p : real(0));
+    h.alpha_p = update ? ap_load : (in ? h.alpha_p : real(0));
+    return F;
+  }
 };
 
 }  // namespace dem
