@@ -10,6 +10,7 @@ option(DEM_ENABLE_TESTS "Build the GoogleTest suite" ON)
 option(DEM_ENABLE_BENCH "Build the Google Benchmark suite" ON)
 option(DEM_DRY_ONLY "Compile only the dry contact models (for the cohesion cost comparison)" OFF)
 option(DEM_ENABLE_FUZZ "Build the libFuzzer scene-parser target (needs clang; see scripts/fuzz.sh)" OFF)
+option(DEM_NATIVE "Compile for this machine's CPU (-march=native): the vectorised pair pass uses its widest vectors (AVX-512 here). OFF for binaries that must run on other x86-64 CPUs" ON)
 set(DEM_PRECISION "double" CACHE STRING "Working precision of forces and velocities: double or float")
 set_property(CACHE DEM_PRECISION PROPERTY STRINGS double float)
 
@@ -26,7 +27,19 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # -fno-trapping-math: the engine never enables floating-point traps nor reads the exception
 # flags (non-finite values are found by explicit guards), so comparisons and divisions may be
 # if-converted; results are unchanged, and the branch-free laws of the pair pass vectorise.
-add_compile_options(-Wall -Wextra -fno-math-errno -fno-trapping-math)
+# -ffp-contract=off: no fused multiply-adds chosen by the compiler, so that a result does not
+# depend on where code was inlined or whether a loop was vectorised: the vectorised pair pass is
+# bit for bit the reference laws (tests/test_fast_path.cpp), and a dry scene is bit for bit the
+# same with a cohesive model that has nothing wet (with -march=native, contraction differs between
+# the two instantiations).
+add_compile_options(-Wall -Wextra -fno-math-errno -fno-trapping-math -ffp-contract=off)
+if(DEM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native DEM_COMPILER_HAS_MARCH_NATIVE)
+  if(DEM_COMPILER_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 # `omp simd` loops (DEM_SIMD in kernels/forces.hpp) vectorise in every build, Serial-only included.
 add_compile_options(-fopenmp-simd)
 add_compile_definitions(DEM_OPENMP_SIMD)

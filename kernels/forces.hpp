@@ -5,6 +5,7 @@
 // No physics here: the contact law comes from the Model (include/dem/model.hpp).
 #pragma once
 #include <Kokkos_Core.hpp>
+#include <type_traits>
 
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
@@ -172,6 +173,26 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlot(const P& pt, const Domain& dom, const 
   store3(otj, s, aj * nxFt);
 }
 
+/// Adds the cohesion parts of slot s to the outputs of the fast pass (a slot with no cohesive
+/// force is left untouched, bit for bit).
+template <class P, class Model, class IV, class H, class FV>
+KOKKOS_FORCEINLINE_FUNCTION void pairSlotCohesion(const P& pt, const Domain& dom, const Model& model, real dt,
+                                                  const IV& first, const IV& second, const H& h, const FV& of,
+                                                  const FV& oti, const FV& otj, index_t s) {
+  const index_t i = first(s), j = second(s);
+  real ai, aj;
+  const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
+  typename Model::History hs = h.load(s);
+  const ContactForce g =
+      model.evaluateCohesion(PairInfo{pt.species(i), pt.species(j), pt.radius(i), pt.radius(j)}, c, hs);
+  if constexpr (!std::is_empty_v<typename Model::cohesion_list::History>) h.store(s, hs);
+  if (g.Fn == real(0) && g.Ft.x == real(0) && g.Ft.y == real(0) && g.Ft.z == real(0)) return;
+  const Vec3 nxG = cross(c.n, g.Ft);
+  store3(of, s, load3(of, s) + (g.Ft - g.Fn * c.n));
+  store3(oti, s, load3(oti, s) + ai * nxG);
+  store3(otj, s, load3(otj, s) + aj * nxG);
+}
+
 /// Which form of the laws the pair pass uses: Auto = the branch-free form where the model has one.
 enum class PairPath { Auto, Reference };
 
@@ -205,7 +226,8 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
           // data references the vectoriser rejects); the body is a force-inlined function
           // (references into its locals would otherwise become per-lane arrays). Slots where a
           // law gave up (extreme magnitudes, far periodic images: never in a sane run) are
-          // re-evaluated by the reference laws from their untouched history, in slot order.
+          // re-evaluated by the reference laws from their untouched history, in slot order; the
+          // cohesion parts of a wet model (table look-ups, branches) follow per slot, scalar.
           const real dt_l = dt;
           const PairImage img = image;
           const Model model_l = model;
@@ -213,8 +235,10 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
           DEM_SIMD
           for (index_t s = b; s < e; ++s)
             failed[s - b] = pairSlotFast(pt, img, mt, model_l, dt_l, first, second, h, of, oti, otj, s);
-          for (index_t s = b; s < e; ++s)
+          for (index_t s = b; s < e; ++s) {
             if (failed[s - b] != real(0)) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
+            else if constexpr (!Model::is_dry) pairSlotCohesion(pt, dom, model, dt, first, second, h, of, oti, otj, s);
+          }
         } else {
           DEM_SIMD
           for (index_t s = b; s < e; ++s) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);

@@ -138,8 +138,9 @@ struct Model {
                               typename cohesion_list::History>;
   static constexpr bool has_history = !std::is_empty_v<History>;
   static constexpr bool is_dry = sizeof...(Cohesion) == 0;
-  /// Dry models whose laws both have a branch-free form run the vectorised pair pass.
-  static constexpr bool has_fast_path = is_dry && HasFastNormal<Normal>::value && HasFastTangential<Tangential>::value;
+  /// Models whose normal and tangential laws both have a branch-free form run the vectorised
+  /// pair pass (cohesion parts, if any, are added per slot after it: evaluateCohesion).
+  static constexpr bool has_fast_path = HasFastNormal<Normal>::value && HasFastTangential<Tangential>::value;
   static_assert(std::is_trivially_copyable_v<History>, "contact history must be trivially copyable");
   static_assert(std::is_trivially_copyable_v<Normal> && std::is_trivially_copyable_v<Tangential>,
                 "contact laws must be trivially copyable value types (captured by kernels)");
@@ -163,9 +164,7 @@ struct Model {
     if constexpr (!std::is_empty_v<typename Tangential::History>) hd.second() = ht;
     if constexpr (!std::is_empty_v<decltype(hd)>) h.first() = hd;
     if constexpr (!is_dry) {
-      auto hc = h.second();
-      const ContactForce g = cohesion.force(pair, c, hc);
-      if constexpr (!std::is_empty_v<typename cohesion_list::History>) h.second() = hc;
+      const ContactForce g = evaluateCohesion(pair, c, h);
       f.Fn += g.Fn;
       f.Ft += g.Ft;
     }
@@ -173,11 +172,21 @@ struct Model {
     return f;
   }
 
-  /// evaluate() through the laws' branch-free forms (has_fast_path models only). Where a law
-  /// gave up (st.ok() false) `h` is not meaningful and the slot must be re-evaluated.
+  /// The cohesion parts alone (what evaluate() adds to the normal and tangential laws' force;
+  /// friction sees only the normal law's Fn). Updates the cohesion part of `h`.
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce evaluateCohesion(const PairInfo& pair, const ContactState& c, History& h) const {
+    auto hc = h.second();
+    const ContactForce g = cohesion.force(pair, c, hc);
+    if constexpr (!std::is_empty_v<typename cohesion_list::History>) h.second() = hc;
+    return g;
+  }
+
+  /// The normal and tangential laws of evaluate() through their branch-free forms
+  /// (has_fast_path models only; cohesion is not included: evaluateCohesion). Where a law gave
+  /// up (st.ok() false) `h` is not meaningful and the slot must be re-evaluated.
   KOKKOS_FORCEINLINE_FUNCTION ContactForce evaluateFast(const PairMaterial& mat, const ContactState& c,
                                                         History& h, FastStatus& st) const {
-    static_assert(has_fast_path, "evaluateFast needs a dry model whose laws have forceFast");
+    static_assert(has_fast_path, "evaluateFast needs normal and tangential laws with forceFast");
     auto hd = h.first();
     auto hn = hd.first();
     auto ht = hd.second();
