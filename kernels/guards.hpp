@@ -24,13 +24,18 @@ index_t firstBadParticle(const Particles<typename Exec::memory_space>& p, const 
   Kokkos::parallel_reduce(
       "dem::Guards::particles", Kokkos::RangePolicy<Exec>(0, n),
       KOKKOS_LAMBDA(const index_t i, index_t& m) {
-        bool ok = true;
+        // 0 * q is 0 for every finite q and NaN for an infinite or NaN one, so one sum of such
+        // products tests all fifteen components without a branch (no overflow: each term is 0).
+        double z = 0;
+        bool in_box = true;
         for (int k = 0; k < 3; ++k) {
-          ok = ok && math::isfinite(pt.x(i, k)) && math::isfinite(pt.v(i, k)) && math::isfinite(pt.w(i, k)) &&
-               math::isfinite(pt.f(i, k)) && math::isfinite(pt.t(i, k));
-          if (!dom.periodic[k]) ok = ok && pt.x(i, k) >= dom.lo[k] && pt.x(i, k) <= dom.hi[k];
+          const double xk = pt.x(i, k);
+          z += 0.0 * xk + 0.0 * double(pt.v(i, k)) + 0.0 * double(pt.w(i, k)) + 0.0 * double(pt.f(i, k)) +
+               0.0 * double(pt.t(i, k));
+          in_box = in_box & (dom.periodic[k] | ((xk >= dom.lo[k]) & (xk <= dom.hi[k])));
         }
-        if (ok) {
+        bool ok = (z == 0.0) & in_box;
+        if (ok && nw > 0) {
           const double xi[3] = {pt.x(i, 0), pt.x(i, 1), pt.x(i, 2)};
           const real r = pt.radius(i);
           for (int w = 0; w < nw; ++w) ok = ok && walls.contact(w, xi, r).overlap <= (real(1) + escape_fraction) * r;

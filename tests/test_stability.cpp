@@ -896,6 +896,63 @@ TEST(Stability, UnsafeStepIsRefusedBeforeTheRunWithASafeValue) {
   EXPECT_THROW(chooseTimeStep(big), SceneError);
 }
 
+TEST(Stability, ParticleGuardFindsEveryNonFiniteComponentAndEveryEscape) {
+  // The per-step guard (kernels/guards.hpp) tests the fifteen components of x, v, w, f, t of
+  // every particle without branches (0 * q is NaN only for a non-finite q): each component of
+  // each array, set to +inf, -inf or NaN on one particle, must be found, as must a centre
+  // outside a non-periodic box side or beyond a wall.
+  InitialState init;
+  for (int i = 0; i < 40; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      init.x.push_back(0.1 + 0.02 * i + 0.001 * k);
+      init.v.push_back(0.1 * k - 0.05);
+      init.w.push_back(3.0 * k);
+    }
+    init.radius.push_back(1e-3);
+    init.density.push_back(2500);
+    init.species.push_back(0);
+  }
+  Domain dom;
+  for (int k = 0; k < 3; ++k) { dom.lo[k] = 0; dom.hi[k] = 1; }
+  dom.periodic[2] = true;
+  Particles<Kokkos::HostSpace> p;
+  fillParticles(p, init);
+  const WallSet none{};
+  ASSERT_EQ(firstBadParticle<Exec>(p, dom, none, real(0.5)), -1);
+  const double bad[3] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                         std::numeric_limits<double>::quiet_NaN()};
+  int found = 0;
+  for (int field = 0; field < 5; ++field)
+    for (int k = 0; k < 3; ++k)
+      for (const double b : bad) {
+        const index_t i = index_t((7 * field + 3 * k) % 40);
+        auto poke = [&](auto& view) {
+          const auto keep = view(i, k);
+          view(i, k) = decltype(keep)(b);
+          found += firstBadParticle<Exec>(p, dom, none, real(0.5)) == i;
+          view(i, k) = keep;
+        };
+        if (field == 0) poke(p.x);
+        if (field == 1) poke(p.v);
+        if (field == 2) poke(p.w);
+        if (field == 3) poke(p.f);
+        if (field == 4) poke(p.t);
+      }
+  EXPECT_EQ(found, 5 * 3 * 3);
+  // Outside a non-periodic side; the periodic axis z is not a bound.
+  p.x(11, 1) = -0.01;
+  EXPECT_EQ(firstBadParticle<Exec>(p, dom, none, real(0.5)), 11);
+  p.x(11, 1) = 0.5;
+  p.x(12, 2) = 7.0;
+  EXPECT_EQ(firstBadParticle<Exec>(p, dom, none, real(0.5)), -1);
+  // Beyond a wall: the floor y = 0.3 with its normal up; particle 5 sits at y = 0.201.
+  WallSet floor;
+  floor.n_planes = 1;
+  floor.planes[0] = plane(0, 0.3, 0, 0, 1, 0);
+  const index_t first_below = firstBadParticle<Exec>(p, dom, floor, real(0.5));
+  EXPECT_EQ(first_below, 0);
+}
+
 TEST(Stability, BlowUpFromAHugeStepIsStoppedByTheGuardNamingTheParticle) {
   // Two overlapping Hertz spheres with dt = 100 x the collision time: the first kick throws
   // them far apart (or through each other). The guard must stop the run with a message naming
