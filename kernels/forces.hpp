@@ -40,18 +40,19 @@ struct SlotForces {
   }
 };
 
-/// Geometry and kinematics of the pair (i, j) as the laws see it. `ai`, `aj` are lever arms.
+/// Geometry and kinematics of the pair (i, j) as the laws see it, from the minimum-image
+/// separation d = x_j - x_i. `ai`, `aj` are lever arms. Selects, no branches (it serves the
+/// vectorised pair pass as well as the scalar one).
 template <class P>
-KOKKOS_FORCEINLINE_FUNCTION ContactState pairState(const P& p, const Domain& dom, index_t i, index_t j,
-                                              real dt, real& ai, real& aj) {
-  const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
-  const double xj[3] = {p.x(j, 0), p.x(j, 1), p.x(j, 2)};
-  const Vec3 d = dom.separation(xi, xj);
+KOKKOS_FORCEINLINE_FUNCTION ContactState contactFromSeparation(const P& p, const Vec3 d, index_t i, index_t j,
+                                                               real dt, real& ai, real& aj) {
   const real dist = norm(d);
   const real ri = p.radius(i), rj = p.radius(j);
   ContactState c;
   // Coincident centres: any direction is a valid normal; pick +x deterministically.
-  c.n = dist > real(0) ? d / dist : Vec3{1, 0, 0};
+  const bool apart = dist > real(0);
+  const Vec3 u = d / (apart ? dist : real(1));
+  c.n = {apart ? u.x : real(1), apart ? u.y : real(0), apart ? u.z : real(0)};
   c.overlap = ri + rj - dist;
   ai = ri - real(0.5) * c.overlap;
   aj = rj - real(0.5) * c.overlap;
@@ -65,6 +66,15 @@ KOKKOS_FORCEINLINE_FUNCTION ContactState pairState(const P& p, const Domain& dom
   c.m_star = mi * mj / (mi + mj);
   c.dt = dt;
   return c;
+}
+
+/// contactFromSeparation() with the Domain's minimum image.
+template <class P>
+KOKKOS_FORCEINLINE_FUNCTION ContactState pairState(const P& p, const Domain& dom, index_t i, index_t j,
+                                                   real dt, real& ai, real& aj) {
+  const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
+  const double xj[3] = {p.x(j, 0), p.x(j, 1), p.x(j, 2)};
+  return contactFromSeparation(p, dom.separation(xi, xj), i, j, dt, ai, aj);
 }
 
 /// The minimum image of Domain::separation without branches, for the vectorised pair pass: per
@@ -92,32 +102,23 @@ struct PairImage {
   }
 };
 
-/// pairState() from a separation vector, without branches (the vectorised pair pass).
+/// pairState() without branches (the vectorised pair pass): the one-shift PairImage.
 template <class P>
 KOKKOS_FORCEINLINE_FUNCTION ContactState pairStateFast(const P& p, const PairImage& img, index_t i, index_t j,
                                                        real dt, real& ai, real& aj, FastStatus& st) {
   const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
   const double xj[3] = {p.x(j, 0), p.x(j, 1), p.x(j, 2)};
-  const Vec3 d = img.separation(xi, xj, st);
-  const real dist = norm(d);
-  const real ri = p.radius(i), rj = p.radius(j);
-  ContactState c;
-  const bool apart = dist > real(0);
-  const Vec3 u = d / (apart ? dist : real(1));
-  c.n = {apart ? u.x : real(1), apart ? u.y : real(0), apart ? u.z : real(0)};
-  c.overlap = ri + rj - dist;
-  ai = ri - real(0.5) * c.overlap;
-  aj = rj - real(0.5) * c.overlap;
-  const Vec3 vi = load3(p.v, i), vj = load3(p.v, j);
-  const Vec3 wi = load3(p.w, i), wj = load3(p.w, j);
-  const Vec3 vrel = (vi + cross(wi, ai * c.n)) - (vj + cross(wj, -aj * c.n));
-  c.overlap_rate = dot(vi - vj, c.n);
-  c.vt = tangential(vrel, c.n);
-  c.R_star = ri * rj / (ri + rj);
-  const real mi = p.mass(i), mj = p.mass(j);
-  c.m_star = mi * mj / (mi + mj);
-  c.dt = dt;
-  return c;
+  return contactFromSeparation(p, img.separation(xi, xj, st), i, j, dt, ai, aj);
+}
+
+/// A slot's outputs: force on i, torques on i and j (lever arms ai, aj along n).
+template <class FV>
+KOKKOS_FORCEINLINE_FUNCTION void storeSlot(const FV& of, const FV& oti, const FV& otj, index_t s, Vec3 n,
+                                           const ContactForce& cf, real ai, real aj) {
+  const Vec3 nxFt = cross(n, cf.Ft);
+  store3(of, s, cf.Ft - cf.Fn * n);
+  store3(oti, s, ai * nxFt);
+  store3(otj, s, aj * nxFt);
 }
 
 /// One slot of the pair pass through the laws' branch-free forms (Model::has_fast_path).
@@ -145,11 +146,7 @@ KOKKOS_FORCEINLINE_FUNCTION real pairSlotFast(const P& pt, const PairImage& img,
     __builtin_memcpy(static_cast<void*>(&hs), wn, sizeof(hs));
     h.store(s, hs);
   }
-  const Vec3 F = cf.Ft - cf.Fn * c.n;
-  const Vec3 nxFt = cross(c.n, cf.Ft);
-  store3(of, s, F);
-  store3(oti, s, ai * nxFt);
-  store3(otj, s, aj * nxFt);
+  storeSlot(of, oti, otj, s, c.n, cf, ai, aj);
   return st.failed;
 }
 
@@ -166,11 +163,7 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlot(const P& pt, const Domain& dom, const 
   const int si = pt.species(i), sj = pt.species(j);
   const ContactForce cf = model.evaluate(mt(si, sj), c, PairInfo{si, sj, pt.radius(i), pt.radius(j)}, hs);
   if constexpr (Model::has_history) h.store(s, hs);
-  const Vec3 F = cf.Ft - cf.Fn * c.n;
-  const Vec3 nxFt = cross(c.n, cf.Ft);
-  store3(of, s, F);
-  store3(oti, s, ai * nxFt);
-  store3(otj, s, aj * nxFt);
+  storeSlot(of, oti, otj, s, c.n, cf, ai, aj);
 }
 
 /// Adds the cohesion parts of slot s to the outputs of the fast pass (a slot with no cohesive
