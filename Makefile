@@ -2,13 +2,14 @@
 #   make run    build (OpenMP preset) and run the default tumbler scene into runs/tumbler/
 #   make test   build and run the test suite (OpenMP preset, then the Serial-only build)
 #   make asan   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer (CI runs it too)
+#   make test-float  the test suite in single precision (the `float` preset; CI runs it too)
 PRESET ?= openmp
 JOBS ?= $(shell nproc)
 SCENE ?= scenes/tumbler.toml
 OUT ?= runs/tumbler
 RUN_ARGS ?=
 
-.PHONY: setup setup-serial configure build run test test-serial bench asan clean
+.PHONY: setup setup-serial configure build run test test-serial test-float bench asan clean
 
 setup:
 	@scripts/setup.sh >/dev/null
@@ -40,6 +41,12 @@ bench: setup
 # AddressSanitizer + UBSan build and run of the whole test suite (scripts/asan.sh); a CI step.
 asan: setup
 	DEM_ASAN_JOBS=$(JOBS) scripts/asan.sh -j $(JOBS)
+
+# The suite with DEM_PRECISION=float (forces, velocities, history in float; positions double).
+test-float: setup
+	@cmake --preset float -DDEM_ENABLE_BENCH=OFF >/dev/null
+	@cmake --build --preset float --target dem dem_tests -j $(JOBS)
+	cd build/float && OMP_PROC_BIND=false ctest --output-on-failure -j $(JOBS)
 
 clean:
 	rm -rf build

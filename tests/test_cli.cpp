@@ -317,7 +317,8 @@ TEST(CliData, PeriodicBoxRunsAndReportsTimingAndFinalData) {
   ASSERT_EQ(f.size(), 2u);
   EXPECT_EQ(f.id, (std::vector<long long>{10, 20}));  // the file's ids are kept
   EXPECT_EQ(f.type, (std::vector<int>{1, 1}));
-  EXPECT_EQ(f.radius, (std::vector<double>{r, r}));
+  const double rr = double(dem::real(r));  // radii are kept in the working precision
+  EXPECT_EQ(f.radius, (std::vector<double>{rr, rr}));
   EXPECT_EQ(f.density, (std::vector<double>{2500, 2500}));
   EXPECT_EQ(f.lo, (std::array<double, 3>{0, 0, 0}));
   EXPECT_EQ(f.hi, (std::array<double, 3>{L, L, L}));
@@ -381,7 +382,7 @@ TEST(CliData, TumblerFromADataFileStartsFromThoseParticles) {
   for (int i = 0; i < first.n(); ++i) {  // snapshot ids are gids: the data file's atoms in id order
     const auto g = size_t(first.id[size_t(i)]);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(first.x[3 * size_t(i) + size_t(k)], d.x[3 * g + size_t(k)]) << g;
-    EXPECT_EQ(first.radius[size_t(i)], d.radius[g]);
+    EXPECT_EQ(first.radius[size_t(i)], double(dem::real(d.radius[g])));  // working precision
     EXPECT_EQ(first.species[size_t(i)], d.type[g] - 1);
   }
   const auto j = summary(out);

@@ -67,9 +67,12 @@ TEST(Engine, FreeFallIsExactForVelocityVerlet) {
   sim.run(1000);
   const double t = sim.time();
   const Sample s = sample(sim);
-  EXPECT_NEAR(s.y, 1.0 * t - 0.5 * 9.81 * t * t, 1e-12);
-  EXPECT_NEAR(s.vy, 1.0 - 9.81 * t, 1e-12);
-  EXPECT_NEAR(s.x, 0.3 * t, 1e-12);
+  // Rounding only: double to 1e-12; float velocities (positions stay double) carry ~6e-8 relative
+  // per step, ~6e-5 m/s over these 1000 steps.
+  const double tol = sizeof(real) == 8 ? 1e-12 : 5e-5;
+  EXPECT_NEAR(s.y, 1.0 * t - 0.5 * 9.81 * t * t, tol);
+  EXPECT_NEAR(s.vy, 1.0 - 9.81 * t, tol);
+  EXPECT_NEAR(s.x, 0.3 * t, tol);
   EXPECT_GT(sim.rebuilds(), 5);  // it moved many skins: the displacement criterion fired
 }
 

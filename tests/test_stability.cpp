@@ -277,7 +277,9 @@ TEST(Stability, ImpactsFarAboveYieldThorntonMindlin) {
         EXPECT_LT(r.ke_after, r.ke_before);  // plastic + frictional: strictly dissipative
         EXPECT_LT(r.max_overlap_frac, 0.1);
         if (sphere) {  // no walls: pair forces are equal and opposite, so P is conserved to rounding
-          for (int d = 0; d < 3; ++d) EXPECT_NEAR(r.P1[d], r.P0[d], 1e-12 * m * vn) << "axis " << d;
+          // (float forces: ~1e-7 relative per step, a few hundred steps of contact)
+          const double tol = (sizeof(real) == 8 ? 1e-12 : 1e-5) * m * vn;
+          for (int d = 0; d < 3; ++d) EXPECT_NEAR(r.P1[d], r.P0[d], tol) << "axis " << d;
         }
       }
   }
@@ -829,7 +831,9 @@ TEST(Stability, JkrContactAtThePeelingLimit) {
       const Snap a = snap(sim);
       sim.step();
       const Snap b = snap(sim);
-      EXPECT_NEAR((b.V(0, 1) - a.V(0, 1)) / sim.dt(), pull * Fc / m, 1e-9 * pull * Fc / m);
+      // (float velocities: the one-step difference cancels ~|v|/|dv| digits of float rounding)
+      const double tol = sizeof(real) == 8 ? 1e-9 : 1e-4;
+      EXPECT_NEAR((b.V(0, 1) - a.V(0, 1)) / sim.dt(), pull * Fc / m, tol * pull * Fc / m);
     } else {
       EXPECT_LT(max_gap, range) << "detached at 0.3 F_c";
     }
