@@ -112,7 +112,7 @@ struct TangentialTakesPair<L, std::void_t<decltype(std::declval<const L&>().forc
                                   0, 0, std::declval<const PairMaterial&>(), std::declval<const ContactState&>(),
                                   real(0), std::declval<typename L::History&>()))>> : std::true_type {};
 
-/// A law may also come in a branch-free form, `forceFast(..., bool& ok)`: the same law written
+/// A law may also come in a branch-free form, `forceFast(..., FastStatus&)`: the same law written
 /// with selects instead of branches, so that the pair pass over many slots vectorises. It may give
 /// up on rare inputs (extreme magnitudes) by counting a failure in FastStatus; the caller then
 /// evaluates that slot with the reference `force()` from its unchanged history.

@@ -114,7 +114,7 @@ struct MindlinTangential {
   /// force() without branches, for the vectorised pair pass (Model::evaluateFast): the same
   /// steps and arithmetic, each alternative computed and the result selected. Fails where
   /// force() would take a rescaled path for extreme magnitudes (then the caller re-evaluates
-  /// with force() from the unchanged history). Tested against force() in tests/test_laws.cpp.
+  /// with force() from the unchanged history). Tested against force() in tests/test_fast_path.cpp.
   KOKKOS_FORCEINLINE_FUNCTION Vec3 forceFast(const PairMaterial& m, const ContactState& c, real Fn, History& h,
                                              FastStatus& st) const {
     const real muN = m.mu * Fn;
