@@ -33,12 +33,15 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 safeUnit(Vec3 v) {
   return w / norm(w);
 }
 
+/// The range of |v|^2 in which |v| = sqrt(|v|^2) is exact to rounding; outside it safeNorm()
+/// rescales and normFast() declines (one pair of constants, so that the two agree on the border).
+constexpr real kNorm2Lo = sizeof(real) == 8 ? real(1e-280) : real(1e-34);
+constexpr real kNorm2Hi = sizeof(real) == 8 ? real(1e280) : real(1e34);
+
 /// |v| without overflow or underflow of |v|^2 (the scaled path only runs for extreme values).
 KOKKOS_FORCEINLINE_FUNCTION real safeNorm(Vec3 v) {
-  constexpr real lo = sizeof(real) == 8 ? real(1e-280) : real(1e-34);
-  constexpr real hi = sizeof(real) == 8 ? real(1e280) : real(1e34);
   const real n2 = norm2(v);
-  if (n2 > lo && n2 < hi) return math::sqrt(n2);
+  if (n2 > kNorm2Lo && n2 < kNorm2Hi) return math::sqrt(n2);
   const real s = math::max(math::abs(v.x), math::max(math::abs(v.y), math::abs(v.z)));
   if (!(s > real(0)) || !math::isfinite(s)) return s;
   return s * norm(v / s);
@@ -55,7 +58,7 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 coulombCap(Vec3 F, real muN, Vec3 ds) {
 
 // Branch-free forms of the helpers above for the vectorised pair pass (forceFast of the laws):
 // the same arithmetic, in the same order, with selects instead of branches. They clear `ok` where
-// the reference takes its rescaled path for extreme magnitudes (|v|^2 outside [1e-280, 1e280]);
+// the reference takes its rescaled path for extreme magnitudes (|v|^2 outside [kNorm2Lo, kNorm2Hi]);
 // the caller then re-evaluates with the reference law. Conditions are combined with & and |
 // (not && and ||), so that they stay plain masks for the vectoriser.
 
@@ -71,11 +74,9 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateOntoPlaneFast(Vec3 F, Vec3 n) {
 
 /// |v| = safeNorm(v) where |v|^2 is representable (or v = 0); otherwise counts a failure.
 KOKKOS_FORCEINLINE_FUNCTION real normFast(Vec3 v, FastStatus& st) {
-  constexpr real lo = sizeof(real) == 8 ? real(1e-280) : real(1e-34);
-  constexpr real hi = sizeof(real) == 8 ? real(1e280) : real(1e34);
   const real n2 = norm2(v);
   const bool zero = (v.x == real(0)) & (v.y == real(0)) & (v.z == real(0));
-  st.require(((n2 > lo) & (n2 < hi)) | zero);
+  st.require(((n2 > kNorm2Lo) & (n2 < kNorm2Hi)) | zero);
   return math::sqrt(n2);
 }
 
