@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "relax_overlaps.hpp"
+
 namespace dem {
 namespace {
 
@@ -70,6 +72,80 @@ double bedAreaLeftOf(double R, double h, double X) {
   return area;
 }
 
+
+/// initial = "mixed": species drawn per particle (a shuffled list of the exact counts), centres
+/// uniform at random in the drum segment that holds the solids at kRandomStartSolidFraction, then
+/// pushed apart (relaxOverlaps, dynamics frozen) until every gap is >= `gap` and every particle
+/// >= `clear` inside the drum wall.
+TumblerFill fillRandomMixture(const TumblerSpec& t, const std::vector<SpeciesSpec>& species,
+                              unsigned long long seed, const std::vector<long>& count, TumblerFill out) {
+  const double R = 0.5 * t.diameter, gap = out.min_gap, clear = out.wall_clearance;
+  double solids = 0, r_max = 0;
+  std::vector<int> label;
+  for (std::size_t s = 0; s < species.size(); ++s) {
+    solids += double(count[s]) * sphereVolume(species[s].radius);
+    r_max = std::max(r_max, species[s].radius);
+    label.insert(label.end(), std::size_t(std::max(0L, count[s])), int(s));
+  }
+  const double region = solids / (kRandomStartSolidFraction * t.depth * kPi * R * R);
+  if (region > kRandomStartMaxRegion) {
+    std::ostringstream msg;
+    msg << "cannot fit the bed: the random mixed start needs " << region
+        << " of the drum cross-section at solid fraction " << kRandomStartSolidFraction << " (at most "
+        << kRandomStartMaxRegion << "; drum diameter " << t.diameter << " m, depth " << t.depth
+        << " m, fill_fraction " << t.fill_fraction << "); lower fill_fraction or enlarge the drum";
+    throw std::invalid_argument("fillTumbler: " + msg.str());
+  }
+  const double h = segmentHeightForFraction(R, region);
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = label.size(); i > 1; --i) {  // Fisher-Yates (library-independent draws)
+    const std::size_t j = std::min(i - 1, std::size_t(uniform01(rng) * double(i)));
+    std::swap(label[i - 1], label[j]);
+  }
+  const std::size_t n = label.size();
+  std::vector<double> x(3 * n), radius(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = species[std::size_t(label[i])].radius, Rc = R - clear - r;
+    const double ytop = std::min(Rc, std::max(h, -Rc + 2 * r_max));
+    double px, py;
+    do {
+      px = Rc * (2 * uniform01(rng) - 1);
+      py = -Rc + (ytop + Rc) * uniform01(rng);
+    } while (px * px + py * py > Rc * Rc);
+    x[3 * i] = px, x[3 * i + 1] = py, x[3 * i + 2] = t.depth * uniform01(rng);
+    radius[i] = r;
+  }
+  Domain dom;
+  for (int k = 0; k < 2; ++k) dom.lo[k] = -R - 2 * r_max, dom.hi[k] = R + 2 * r_max;
+  dom.lo[2] = 0, dom.hi[2] = t.depth, dom.periodic[2] = true;
+  WallSet walls;
+  walls.has_drum = true;
+  walls.drum = DrumWall{0.0, 0.0, R, real(0)};
+  RelaxSpec rs;
+  rs.target = 0;
+  rs.pad = gap;
+  rs.wall_pad = clear;
+  rs.max_iterations = kRandomStartMaxSweeps;
+  const RelaxResult rr = relaxOverlaps(x, radius, dom, walls, rs);
+  if (!rr.converged) {
+    std::ostringstream msg;
+    msg << "cannot fit the bed: the random mixed start still overlaps after " << rr.iterations
+        << " push-apart sweeps (largest overlap " << rr.final_fraction << " x the smaller radius; drum diameter "
+        << t.diameter << " m, depth " << t.depth << " m, fill_fraction " << t.fill_fraction
+        << "); lower fill_fraction or enlarge the drum";
+    throw std::invalid_argument("fillTumbler: " + msg.str());
+  }
+  out.relax_sweeps = rr.iterations;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.x.push_back(x[3 * i]);
+    out.y.push_back(x[3 * i + 1]);
+    out.z.push_back(std::min(std::max(x[3 * i + 2], 0.0), std::nextafter(t.depth, 0.0)));
+    out.radius.push_back(radius[i]);
+    out.species.push_back(label[i]);
+  }
+  return out;
+}
+
 }  // namespace
 
 double circularSegmentArea(double R, double h) {
@@ -102,8 +178,8 @@ TumblerFill fillTumbler(const TumblerSpec& t, const std::vector<SpeciesSpec>& sp
   // ---- validation
   if (!(t.diameter > 0) || !(t.depth > 0)) fail("tumbler.diameter and tumbler.depth must be > 0");
   if (!(t.fill_fraction > 0 && t.fill_fraction < 1)) fail("tumbler.fill_fraction must be in (0, 1)");
-  if (t.initial != "segregated" && t.initial != "mixed")
-    fail("tumbler.initial = \"" + t.initial + "\"; allowed: \"segregated\", \"mixed\"");
+  if (t.initial != "segregated" && t.initial != "mixed" && t.initial != "blocks")
+    fail("tumbler.initial = \"" + t.initial + "\"; allowed: \"segregated\", \"mixed\", \"blocks\"");
   if (species.empty()) fail("no species");
   double fsum = 0, r_min = 1e300, r_max = 0;
   for (const SpeciesSpec& s : species) {
@@ -129,6 +205,7 @@ TumblerFill fillTumbler(const TumblerSpec& t, const std::vector<SpeciesSpec>& sp
   out.wall_clearance = clear;
   const std::vector<long> count = tumblerSpeciesCounts(t, species);
   const std::size_t ns = species.size();
+  if (t.initial == "mixed") return fillRandomMixture(t, species, seed, count, out);
 
   // ---- box sizes k = 1..4 largest spacings, each with its per-species templates
   struct Layout { double L, Lz; std::vector<std::vector<Point>> tmpl; double volume; };
@@ -147,12 +224,12 @@ TumblerFill fillTumbler(const TumblerSpec& t, const std::vector<SpeciesSpec>& sp
   };
   std::vector<Layout> lays;
   for (int k = 1; k <= 4; ++k) lays.push_back(layout(k));
-  // Try order. Mixed: the smallest box (finest interleaving) needing at most 15 % more room than
+  // Try order. Blocks: the smallest box (finest interleaving) needing at most 15 % more room than
   // the densest, then the rest by density. Segregated: by density. The first that fits wins.
   std::vector<std::size_t> order{0, 1, 2, 3};
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t p, std::size_t q) { return lays[p].volume < lays[q].volume; });
-  if (t.initial == "mixed") {
+  if (t.initial == "blocks") {
     const double best = lays[order[0]].volume;
     for (std::size_t k = 0; k < lays.size(); ++k)
       if (lays[k].volume <= 1.15 * best) {
@@ -162,7 +239,7 @@ TumblerFill fillTumbler(const TumblerSpec& t, const std::vector<SpeciesSpec>& sp
       }
   }
 
-  // ---- bands: [edges[b], edges[b+1]] in x per band; mixed = one band holding every species
+  // ---- bands: [edges[b], edges[b+1]] in x per band; blocks = one band holding every species
   std::vector<double> edges{-R};
   if (t.initial == "segregated") {
     double cum = 0;
@@ -198,7 +275,7 @@ TumblerFill fillTumbler(const TumblerSpec& t, const std::vector<SpeciesSpec>& sp
       std::stable_sort(boxes.begin(), boxes.end(),
                        [](const Box& p, const Box& q) { return p.j != q.j ? p.j < q.j : p.key < q.key; });
       for (const Box& box : boxes) {
-        // Species of this box: the band's own (segregated) or by remaining volume (mixed).
+        // Species of this box: the band's own (segregated) or by remaining volume (blocks).
         std::size_t s = b;
         if (nbands == 1) {
           double total = 0;

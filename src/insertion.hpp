@@ -20,16 +20,28 @@
 // starts taller than the settled bed and settles under gravity in the run. Fill fractions up to
 // ~0.6 fit (mixed a little more); larger ones raise std::invalid_argument.
 //
-// k (1..4) is chosen per call: the first layout that fits, trying for "mixed" the smallest box
+// k (1..4) is chosen per call: the first layout that fits, trying for "blocks" the smallest box
 // needing at most 15 % more room than the densest one, otherwise densest first.
-//  initial = "mixed":      each box gets one species with probability proportional to that
-//                          species' remaining volume: random interleaving at the box scale,
-//                          one particle when the sizes are equal (IS of the start ~ the random
-//                          floor), ~2-3 large diameters for unequal sizes (IS of the start ~0.4-0.6
-//                          on cells of 3 large diameters; the flow mixes further).
+//  initial = "blocks":     each box gets one species with probability proportional to that
+//                          species' remaining volume: single-species blocks alternating at
+//                          random, one particle when the sizes are equal, ~2-3 large diameters
+//                          for unequal sizes (IS of the start ~0.4-0.6 on cells of 3 large
+//                          diameters, far above a random mixture's). Not a random mixture.
 //  initial = "segregated": vertical bands, species 0 leftmost, species 1 to its right, ...; the
 //                          band edges x_k split the settled segment's area by cumulative volume
 //                          fraction. Particles keep gap/2 from every interior band edge.
+//  initial = "mixed":      a random mixture, no lattice: the species of the particles are a
+//                          random permutation of the exact counts N_s, the centres are uniform at
+//                          random (independent of species) in the drum segment that holds the
+//                          solids at kRandomStartSolidFraction (0.40), at least r + wall clearance
+//                          inside the wall, and are then pushed apart with the dynamics frozen
+//                          (relaxOverlaps, src/relax_overlaps.hpp: at most kRandomStartMaxSweeps
+//                          sweeps) until every surface gap is >= gap and every particle is
+//                          >= kWallClearance r_min inside the wall. The push-apart moves each
+//                          particle locally and never looks at species, so each cell's
+//                          composition is binomial (IS of the start at the random floor). The
+//                          segment must be at most kRandomStartMaxRegion (0.9) of the drum
+//                          cross-section (fill_fraction up to ~0.6).
 //
 // Throws std::invalid_argument on bad input or when the particles cannot fit in the drum.
 #pragma once
@@ -44,6 +56,9 @@ constexpr double kSettledSolidFraction = 0.58;  ///< phi of the settled bed used
 constexpr double kLatticeGap = 0.04;            ///< g: lattice spacing 2r(1+g) [-]
 constexpr double kGapFraction = 2e-3;           ///< minimum surface gap / r_min [-]
 constexpr double kWallClearance = 0.02;         ///< minimum gap to the drum wall / r_min [-]
+constexpr double kRandomStartSolidFraction = 0.40;  ///< "mixed": solid fraction of the random start [-]
+constexpr double kRandomStartMaxRegion = 0.9;       ///< "mixed": largest start segment / drum area [-]
+constexpr long kRandomStartMaxSweeps = 20000;       ///< "mixed": push-apart sweeps before giving up
 
 struct TumblerFill {
   std::vector<double> x, y, z;   ///< particle centres [m]
@@ -51,7 +66,8 @@ struct TumblerFill {
   std::vector<int> species;      ///< species index
   double surface_height = 0;     ///< h of the settled bed's free surface [m]
   double bed_area = 0;           ///< settled bed cross-section A(h) [m^2]
-  std::vector<double> band_edges;///< segregated: interior band edges x_k [m] (empty when mixed)
+  std::vector<double> band_edges;///< segregated: interior band edges x_k [m] (empty otherwise)
+  long relax_sweeps = 0;         ///< mixed: push-apart sweeps the random start needed
   double min_gap = 0;            ///< guaranteed minimum surface gap between particles [m]
   double wall_clearance = 0;     ///< guaranteed minimum gap to the drum wall [m]
   std::size_t size() const { return x.size(); }

@@ -49,7 +49,7 @@ const Keys kTumblerKeys = {"diameter", "depth", "fill_fraction", "rpm", "revolut
                            "segregation_cells"};
 const Keys kImpactKeys = {"target", "speed", "angle_deg", "spin", "species", "target_species"};
 const Keys kBoxKeys = {"periodic", "lo", "hi", "steps"};
-const Keys kInitialKeys = {"lammps_data"};
+const Keys kInitialKeys = {"lammps_data", "relax_overlaps", "relax_target", "relax_max_iterations"};
 
 const Keys* tableKeys(const std::string& table) {
   if (table == "run") return &kRunKeys;
@@ -384,7 +384,10 @@ void validateTumbler(Scene& s, const toml::table* t, const Reader& top) {
                             s.data ? std::optional<double>(0.0) : std::nullopt);  // unused with a data file
   tu.rpm = r.real("rpm", kPositive, "rev/min");
   tu.revolutions = r.real("revolutions", kPositive, "rev");
-  tu.initial = r.choice("initial", {"segregated", "mixed"}, 0) == 0 ? "segregated" : "mixed";
+  {
+    const Keys modes = {"segregated", "mixed", "blocks"};
+    tu.initial = modes[std::size_t(r.choice("initial", modes, 0))];
+  }
   tu.segregation_cells = static_cast<int>(r.integer("segregation_cells", 0, 100000, 0));
 
   // Centrifuging: above the critical speed omega_c = sqrt(2 g / D) the bed sticks to the wall.
@@ -545,6 +548,13 @@ void readInitial(Scene& s, const toml::table& root, const Reader& top) {
   Reader r(s.source, t, "initial");
   r.onlyKeys(kInitialKeys);
   s.initial.lammps_data = r.string("lammps_data");
+  s.initial.relax_overlaps = r.boolean("relax_overlaps", false);
+  // The target must lie below the runtime guard's overlap limit (SimulationParams::max_overlap_fraction
+  // = 0.3), else a relaxed state could still be refused.
+  s.initial.relax_target = r.real("relax_target", interval(0, true, 0.3, true), "(overlap / smaller radius)",
+                                  s.initial.relax_target);
+  s.initial.relax_max_iterations =
+      static_cast<int>(r.integer("relax_max_iterations", 1, 1000000, s.initial.relax_max_iterations));
   try {
     s.data = std::make_shared<const LammpsData>(readLammpsData(s.initial.lammps_data));
   } catch (const SceneError& e) {

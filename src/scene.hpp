@@ -94,7 +94,9 @@ struct TumblerSpec {
   double fill_fraction = 0;  ///< fraction of the drum cross-section filled by the bed (bulk) [-]
   double rpm = 0;            ///< rotation rate [rev/min]; positive = counter-clockwise about +z
   double revolutions = 0;    ///< run length [rev]
-  std::string initial = "segregated";  ///< "segregated" (species 0 left, 1 right) or "mixed"
+  /// "segregated" (species 0 left, 1 right), "mixed" (random mixture, species drawn per particle)
+  /// or "blocks" (single-species lattice blocks of 1-4 large diameters, alternating at random)
+  std::string initial = "segregated";
   int segregation_cells = 0; ///< IS grid cells across the diameter (0 = automatic, ~3 large diameters)
 };
 
@@ -118,6 +120,11 @@ struct BoxSpec {
 /// [initial]: where the particles come from (empty = the scene kind's own insertion).
 struct InitialSpec {
   std::string lammps_data;  ///< absolute path of a LAMMPS atom_style sphere data file
+  /// Push overlapping particles apart before step 0 (dynamics frozen; src/relax_overlaps.hpp)
+  /// until the largest overlap is <= relax_target x the smaller radius of its pair.
+  bool relax_overlaps = false;
+  double relax_target = 0.01;        ///< (0, 0.3): stop when every overlap / smaller radius <= this
+  int relax_max_iterations = 10000;  ///< refuse the scene when not converged after this many sweeps
 };
 
 enum class SceneKind { Impact, Tumbler, Box };

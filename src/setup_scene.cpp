@@ -5,7 +5,9 @@
 
 #include "insertion.hpp"
 #include "io/lammps_data.hpp"
+#include "relax_overlaps.hpp"
 
+#include <cstdio>
 #include <numeric>
 #include <string>
 
@@ -77,10 +79,50 @@ std::string atomText(const LammpsData& d, size_t i) {
   return b;
 }
 
+std::string fmt(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+/// The deepest particle-wall overlap accepted at load (index -1: none touches a wall).
+struct WallMax {
+  double overlap = 0, fraction = 0;
+  long index = -1;
+  std::string wall;
+};
+
+/// A particle overlapping a wall by ov [m] (<= 0: not touching). Accepted up to the runtime
+/// guard's overlap limit (SimulationParams::max_overlap_fraction x its radius), as a resting
+/// contact; beyond it refused with the atom named, unless initial.relax_overlaps pushes it back.
+void checkWallOverlap(const Scene& s, const LammpsData& d, size_t i, double ov, const std::string& wall,
+                      const SceneSetup& out, WallMax& m) {
+  if (!(ov > 0)) return;
+  const double fr = ov / d.radius[i], limit = out.params.max_overlap_fraction;
+  if (fr > limit && !s.initial.relax_overlaps)
+    throw SceneError(s.source + ": key 'initial.lammps_data': " + d.source + ": " + atomText(d, i) +
+                     " is not allowed: it overlaps " + wall + " by " + fmt(ov) + " m = " + fmt(fr) +
+                     " x its radius, beyond the limit " + fmt(limit) +
+                     " x its radius (the runtime guard's max_overlap_fraction; resting contacts overlap far less). "
+                     "Fix the file, or set initial.relax_overlaps = true to push the particles inside before step 0");
+  if (fr > m.fraction) m = {ov, fr, long(i), wall};
+}
+
+void noteWallOverlap(const LammpsData& d, const WallMax& m, SceneSetup& out) {
+  if (m.index < 0) return;
+  const size_t i = size_t(m.index);
+  out.notes.push_back("initial state: largest particle-wall overlap " + fmt(m.overlap) + " m = " +
+                      fmt(m.fraction) + " x the radius, " + atomText(d, i) + " on " + m.wall +
+                      (m.fraction <= out.params.max_overlap_fraction
+                           ? "; accepted (resting contact; limit " + fmt(out.params.max_overlap_fraction) + ")"
+                           : "; to be relaxed (initial.relax_overlaps)"));
+}
+
 void setupBox(const Scene& s, SceneSetup& out) {
   const BoxSpec& b = s.box;
   const LammpsData& d = *s.data;
   fromData(s, out);
+  WallMax wall_max;
   double rmax = 0;
   for (double r : d.radius) rmax = std::max(rmax, r);
   const double cell = 2 * rmax + s.run.skin * 2 * *std::min_element(d.radius.begin(), d.radius.end());
@@ -111,8 +153,13 @@ void setupBox(const Scene& s, SceneSetup& out) {
                          " is not allowed: outside the box along the non-periodic axis " + ax + " [" +
                          std::to_string(b.lo[k]) + ", " + std::to_string(b.hi[k]) +
                          "] m (walls at box.lo and box.hi); centres must lie inside");
+      const double ov = d.radius[i] - std::min(xk - b.lo[k], b.hi[k] - xk);
+      const std::string wall = std::string("the plane wall at ") + ax + " = " +
+                               fmt(xk - b.lo[k] < b.hi[k] - xk ? b.lo[k] : b.hi[k]) + " m";
+      checkWallOverlap(s, d, i, ov, wall, out, wall_max);
     }
   }
+  noteWallOverlap(d, wall_max, out);
   out.steps = b.steps;
   out.end_time = double(b.steps) * out.timestep.dt;
 }
@@ -134,14 +181,18 @@ void setupTumbler(const Scene& s, SceneSetup& out) {
   if (s.data) {  // the particles of the data file replace the insertion; they must be inside the drum
     fromData(s, out);
     const LammpsData& d = *s.data;
+    WallMax wall_max;
     for (size_t i = 0; i < d.size(); ++i) {
       const double rho = std::hypot(d.x[3 * i], d.x[3 * i + 1]);
-      if (!(rho + d.radius[i] <= R))
+      if (!(rho < R))
         throw SceneError(s.source + ": key 'initial.lammps_data': " + d.source + ": " + atomText(d, i) +
-                         " is not allowed: it reaches r = " + std::to_string(rho + d.radius[i]) +
-                         " m from the drum axis; particles must lie inside the drum (radius tumbler.diameter/2 = " +
-                         std::to_string(R) + " m, axis z through x = y = 0)");
+                         " is not allowed: its centre lies at r = " + fmt(rho) +
+                         " m from the drum axis, outside the drum (radius tumbler.diameter/2 = " + fmt(R) +
+                         " m, axis z through x = y = 0); centres must lie inside the drum");
+      checkWallOverlap(s, d, i, rho + d.radius[i] - R, "the drum wall (radius tumbler.diameter/2 = " + fmt(R) + " m)",
+                       out, wall_max);
     }
+    noteWallOverlap(d, wall_max, out);
     return;
   }
   const TumblerFill fill = fillTumbler(tb, s.species, s.run.seed);
@@ -161,6 +212,55 @@ void setupTumbler(const Scene& s, SceneSetup& out) {
   for (size_t i = 0; i < n; ++i) st.density[i] = s.species[size_t(fill.species[i])].density;
 }
 
+/// Before step 0: the largest particle-particle overlap of the initial state (tumbler, box), the
+/// opt-in relaxation (initial.relax_overlaps) and the refusal of an overlap beyond the runtime
+/// guard's limit, naming the pair; the figures go to out.notes.
+void checkInitialOverlaps(const Scene& s, SceneSetup& out) {
+  InitialState& st = out.init;
+  const double limit = out.params.max_overlap_fraction;
+  auto idOf = [&](long i) { return out.ids.empty() ? (long long)(i) + 1 : out.ids[size_t(i)]; };
+  auto pairText = [&](const PairOverlap& p) {
+    return "atom ids " + std::to_string(idOf(p.a)) + " and " + std::to_string(idOf(p.b)) + " (radii " +
+           fmt(st.radius[size_t(p.a)]) + " and " + fmt(st.radius[size_t(p.b)]) + " m) overlap by " + fmt(p.overlap) +
+           " m = " + fmt(p.fraction) + " x the smaller radius";
+  };
+  const std::string where = s.data ? s.data->source : std::string("the tumbler insertion");
+  PairOverlap p = largestPairOverlap(st.x, st.radius, out.domain);
+  if (s.initial.relax_overlaps) {
+    RelaxSpec rs;
+    rs.target = s.initial.relax_target;
+    rs.max_iterations = s.initial.relax_max_iterations;
+    const RelaxResult rr = relaxOverlaps(st.x, st.radius, out.domain, out.walls, rs);
+    if (!rr.converged)
+      throw SceneError(s.source + ": key 'initial.relax_overlaps': value true: " + where +
+                       ": the push-apart did not bring the largest overlap below initial.relax_target = " +
+                       fmt(rs.target) + " x the smaller radius within initial.relax_max_iterations = " +
+                       std::to_string(rs.max_iterations) + " sweeps (still " + fmt(rr.final_fraction) +
+                       "; at the start " + fmt(rr.initial_fraction) +
+                       "). The particles may not fit the drum or box at all; raise relax_max_iterations or "
+                       "relax_target (< 0.3), or fix the file");
+    char b[400];
+    std::snprintf(b, sizeof b,
+                  "initial.relax_overlaps: largest overlap %.4g -> %.4g x the smaller radius (target %.4g) in %ld "
+                  "sweeps, largest displacement %.4g m",
+                  rr.initial_fraction, rr.final_fraction, rs.target, rr.iterations, rr.largest_displacement);
+    out.notes.push_back(b);
+    p = largestPairOverlap(st.x, st.radius, out.domain);
+  }
+  if (p.a < 0) {
+    out.notes.push_back("initial state: no particle-particle overlap");
+    return;
+  }
+  if (p.fraction > limit)
+    throw SceneError(s.source + ": key 'initial.lammps_data': " + where + ": " + pairText(p) +
+                     ", beyond the limit " + fmt(limit) +
+                     " x the smaller radius (the runtime guard's max_overlap_fraction, which would stop the run "
+                     "in its first steps). The initial state overlaps, not the material: set "
+                     "initial.relax_overlaps = true to push the particles apart before step 0 (dynamics frozen, "
+                     "until the largest overlap is <= initial.relax_target), or fix the file");
+  out.notes.push_back("initial state: largest particle-particle overlap: " + pairText(p) + " (limit " + fmt(limit) + ")");
+}
+
 }  // namespace
 
 SceneSetup setupScene(const Scene& s) {
@@ -170,6 +270,7 @@ SceneSetup setupScene(const Scene& s) {
   if (s.kind == SceneKind::Impact) setupImpact(s, out);
   else if (s.kind == SceneKind::Box) setupBox(s, out);
   else setupTumbler(s, out);
+  if (s.kind != SceneKind::Impact) checkInitialOverlaps(s, out);
   double rmin = 1e300;
   if (s.data)  // the smallest radius actually present
     for (double r : s.data->radius) rmin = std::min(rmin, r);

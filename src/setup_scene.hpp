@@ -29,9 +29,15 @@ struct SceneSetup {
   long long steps = 0;     ///< box: steps to run
   /// LAMMPS atom id of each particle by gid (from initial.lammps_data; empty: id = gid + 1).
   std::vector<long long> ids;
+  /// What the load found and did, one line each, for the driver to print before step 0: the
+  /// largest particle-particle and particle-wall overlaps accepted, the relaxation's figures.
+  std::vector<std::string> notes;
 };
 
-/// Everything but the Simulation itself; throws SceneError for impossible set-ups.
+/// Everything but the Simulation itself; throws SceneError for impossible set-ups: among them an
+/// initial state (tumbler, box) whose largest particle-particle overlap, or a particle-wall
+/// overlap, exceeds params.max_overlap_fraction (unless initial.relax_overlaps relaxes it first),
+/// or a data-file particle whose centre is outside the drum or box.
 SceneSetup setupScene(const Scene& s);
 
 /// The LAMMPS data file of a state (types = species + 1, ids from `ids` by gid or gid + 1,

@@ -1,0 +1,224 @@
+// Overlap diagnostics and push-apart relaxation; the method is described in relax_overlaps.hpp.
+#include "relax_overlaps.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dem {
+namespace {
+
+/// Uniform cell grid over the particles (periodic axes: the domain, cells tile it exactly;
+/// other axes: the particles' extent). CSR lists, particles in index order within a cell.
+struct Grid {
+  long n[3] = {1, 1, 1};
+  double lo[3] = {0, 0, 0}, c[3] = {1, 1, 1}, L[3] = {0, 0, 0};
+  bool per[3] = {false, false, false};
+  std::vector<long> start, items, cell;
+
+  long index(int k, double xk) const {
+    long i = long(std::floor((xk - lo[k]) / c[k]));
+    if (per[k]) {
+      i %= n[k];
+      if (i < 0) i += n[k];
+    }
+    return std::min(std::max(i, 0L), n[k] - 1);
+  }
+
+  void build(const std::vector<double>& x, std::size_t np, double size, const Domain& dom) {
+    double ext_lo[3], ext_hi[3];
+    for (int k = 0; k < 3; ++k) {
+      ext_lo[k] = 1e300, ext_hi[k] = -1e300;
+      per[k] = dom.periodic[k];
+    }
+    for (std::size_t i = 0; i < np; ++i)
+      for (int k = 0; k < 3; ++k) ext_lo[k] = std::min(ext_lo[k], x[3 * i + k]), ext_hi[k] = std::max(ext_hi[k], x[3 * i + k]);
+    // Enlarge the cells while there are far more cells than particles (a sparse box).
+    for (;;) {
+      double total = 1;
+      for (int k = 0; k < 3; ++k) {
+        if (per[k]) {
+          lo[k] = dom.lo[k];
+          L[k] = dom.hi[k] - dom.lo[k];
+          n[k] = std::max(1L, long(std::floor(L[k] / size)));
+          c[k] = L[k] / double(n[k]);
+        } else {
+          lo[k] = ext_lo[k];
+          n[k] = std::max(1L, long(std::ceil((ext_hi[k] - ext_lo[k]) / size)));
+          c[k] = size;
+        }
+        total *= double(n[k]);
+      }
+      if (total <= 4.0 * double(np) + 64) break;
+      size *= 1.25;
+    }
+    const long nc = n[0] * n[1] * n[2];
+    start.assign(std::size_t(nc + 1), 0);
+    cell.resize(np);
+    for (std::size_t i = 0; i < np; ++i) {
+      const long ci = (index(0, x[3 * i]) * n[1] + index(1, x[3 * i + 1])) * n[2] + index(2, x[3 * i + 2]);
+      cell[i] = ci;
+      ++start[std::size_t(ci + 1)];
+    }
+    for (long q = 0; q < nc; ++q) start[std::size_t(q + 1)] += start[std::size_t(q)];
+    items.resize(np);
+    std::vector<long> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < np; ++i) items[std::size_t(fill[std::size_t(cell[i])]++)] = long(i);
+  }
+
+  /// Calls f(i, j, d[3]) for every pair i < j in neighbouring cells, d = minimum-image x_j - x_i.
+  template <class F>
+  void forPairs(const std::vector<double>& x, F&& f) const {
+    const std::size_t np = cell.size();
+    for (std::size_t i = 0; i < np; ++i) {
+      const long ci = cell[i];
+      const long c3[3] = {ci / (n[1] * n[2]), (ci / n[2]) % n[1], ci % n[2]};
+      long nb[3][3];
+      int cnt[3];
+      for (int k = 0; k < 3; ++k) {  // distinct neighbour indices per axis
+        cnt[k] = 0;
+        for (long o = -1; o <= 1; ++o) {
+          long q = c3[k] + o;
+          if (per[k]) q = ((q % n[k]) + n[k]) % n[k];
+          else if (q < 0 || q >= n[k]) continue;
+          bool dup = false;
+          for (int m = 0; m < cnt[k]; ++m) dup = dup || nb[k][m] == q;
+          if (!dup) nb[k][cnt[k]++] = q;
+        }
+      }
+      for (int a = 0; a < cnt[0]; ++a)
+        for (int b = 0; b < cnt[1]; ++b)
+          for (int e = 0; e < cnt[2]; ++e) {
+            const long q = (nb[0][a] * n[1] + nb[1][b]) * n[2] + nb[2][e];
+            for (long s = start[std::size_t(q)]; s < start[std::size_t(q + 1)]; ++s) {
+              const std::size_t j = std::size_t(items[std::size_t(s)]);
+              if (j <= i) continue;
+              double d[3];
+              for (int k = 0; k < 3; ++k) {
+                d[k] = x[3 * j + k] - x[3 * i + k];
+                if (per[k]) d[k] -= L[k] * std::nearbyint(d[k] / L[k]);
+              }
+              f(i, j, d);
+            }
+          }
+    }
+  }
+};
+
+double maxRadius(const std::vector<double>& radius) {
+  double r = 0;
+  for (double q : radius) r = std::max(r, q);
+  return r;
+}
+
+/// Signed distance of centre x from wall w (positive inside), and the unit normal into the domain.
+double wallDistance(const WallSet& walls, int w, const double* x, double nrm[3]) {
+  if (w < walls.n_planes) {
+    const PlaneWall& p = walls.planes[w];
+    double s = 0;
+    for (int k = 0; k < 3; ++k) nrm[k] = double(p.normal[k]), s += (x[k] - p.point[k]) * nrm[k];
+    return s;
+  }
+  const double dx = x[0] - walls.drum.cx, dy = x[1] - walls.drum.cy, rho = std::hypot(dx, dy);
+  nrm[0] = rho > 0 ? -dx / rho : -1.0, nrm[1] = rho > 0 ? -dy / rho : 0.0, nrm[2] = 0;
+  return walls.drum.radius - rho;
+}
+
+}  // namespace
+
+PairOverlap largestPairOverlap(const std::vector<double>& x, const std::vector<double>& radius, const Domain& dom) {
+  PairOverlap best;
+  if (radius.size() < 2) return best;
+  Grid g;
+  g.build(x, radius.size(), 2 * maxRadius(radius) * (1 + 1e-9), dom);
+  g.forPairs(x, [&](std::size_t i, std::size_t j, const double* d) {
+    const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double ov = radius[i] + radius[j] - dist;
+    if (ov <= 0) return;
+    const double fr = ov / std::min(radius[i], radius[j]);
+    if (fr > best.fraction) best = {ov, fr, long(i), long(j)};
+  });
+  return best;
+}
+
+WallOverlap largestWallOverlap(const std::vector<double>& x, const std::vector<double>& radius, const WallSet& walls) {
+  WallOverlap best;
+  double nrm[3];
+  for (std::size_t i = 0; i < radius.size(); ++i)
+    for (int w = 0; w < walls.count(); ++w) {
+      const double ov = radius[i] - wallDistance(walls, w, &x[3 * i], nrm);
+      if (ov > 0 && ov / radius[i] > best.fraction) best = {ov, ov / radius[i], long(i), w};
+    }
+  return best;
+}
+
+RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& radius, const Domain& dom,
+                          const WallSet& walls, const RelaxSpec& spec) {
+  RelaxResult res;
+  const std::size_t np = radius.size();
+  if (np == 0) {
+    res.converged = true;
+    return res;
+  }
+  const std::vector<double> x0 = x;
+  const double cell = 2 * maxRadius(radius) + 2 * spec.pad;
+  std::vector<double> disp(3 * np), vol(np);
+  for (std::size_t i = 0; i < np; ++i) vol[i] = radius[i] * radius[i] * radius[i];
+  Grid g;
+  double nrm[3];
+  for (long it = 0;; ++it) {
+    // Measure (and, unless converged, push) on the current state.
+    g.build(x, np, cell * (1 + 1e-9), dom);
+    std::fill(disp.begin(), disp.end(), 0.0);
+    double worst = 0;
+    g.forPairs(x, [&](std::size_t i, std::size_t j, const double* d) {
+      const double push_to = radius[i] + radius[j] + 2 * spec.pad;
+      const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      if (d2 >= push_to * push_to) return;
+      const double dist = std::sqrt(d2);
+      worst = std::max(worst, (radius[i] + radius[j] + spec.pad - dist) / std::min(radius[i], radius[j]));
+      const double u[3] = {dist > 0 ? d[0] / dist : 1.0, dist > 0 ? d[1] / dist : 0.0, dist > 0 ? d[2] / dist : 0.0};
+      const double delta = push_to - dist, wi = vol[j] / (vol[i] + vol[j]), wj = 1 - wi;
+      for (int k = 0; k < 3; ++k) {
+        disp[3 * i + k] -= delta * wi * u[k];
+        disp[3 * j + k] += delta * wj * u[k];
+      }
+    });
+    for (std::size_t i = 0; i < np; ++i)
+      for (int w = 0; w < walls.count(); ++w)
+        worst = std::max(worst, (radius[i] + spec.wall_pad - wallDistance(walls, w, &x[3 * i], nrm)) / radius[i]);
+    if (it == 0) res.initial_fraction = worst;
+    res.final_fraction = worst;
+    if (worst <= spec.target) {
+      res.converged = true;
+      break;
+    }
+    if (it >= spec.max_iterations) break;
+    res.iterations = it + 1;
+    for (std::size_t i = 0; i < np; ++i) {
+      double* xi = &x[3 * i];
+      double* di = &disp[3 * i];
+      const double m = kRelaxOmega * std::sqrt(di[0] * di[0] + di[1] * di[1] + di[2] * di[2]);
+      const double cap = spec.step_cap * radius[i];
+      const double scale = m > cap ? kRelaxOmega * cap / m : kRelaxOmega;
+      for (int k = 0; k < 3; ++k) xi[k] += scale * di[k];
+      for (int w = 0; w < walls.count(); ++w) {  // back inside every wall
+        const double need = radius[i] + 1.5 * spec.wall_pad, s = wallDistance(walls, w, xi, nrm);
+        if (s < need)
+          for (int k = 0; k < 3; ++k) xi[k] += (need - s) * nrm[k];
+      }
+      for (int k = 0; k < 3; ++k) xi[k] = dom.wrap(k, xi[k]);
+    }
+  }
+  for (std::size_t i = 0; i < np; ++i) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      double d = x[3 * i + k] - x0[3 * i + k];
+      if (dom.periodic[k]) d -= dom.length(k) * std::nearbyint(d / dom.length(k));
+      d2 += d * d;
+    }
+    res.largest_displacement = std::max(res.largest_displacement, std::sqrt(d2));
+  }
+  return res;
+}
+
+}  // namespace dem

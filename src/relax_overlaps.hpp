@@ -1,0 +1,70 @@
+// Host-side overlap diagnostics and relaxation of an initial state (no time integration).
+//
+// largestPairOverlap: the deepest particle-particle overlap (r_i + r_j - |x_j - x_i|, minimum
+// image along periodic axes) as a fraction of the smaller radius of the pair, with the pair.
+// largestWallOverlap: the deepest particle-wall overlap (drum or plane) as a fraction of the
+// particle's radius. Both use a cell grid of side >= the largest diameter: O(N).
+//
+// relaxOverlaps: deterministic iterative push-apart with the dynamics frozen (velocities and
+// angular velocities are not touched; no forces, no time step). One sweep:
+//   1. bin the particles in a cell grid (counting sort, particles in index order per cell);
+//   2. measure every pair: overlap_ij = r_i + r_j + pad - d_ij; when the largest overlap /
+//      smaller radius is <= target and every wall overlap (r + wall_pad - distance to the wall) is
+//      <= target x r, stop (converged);
+//   3. every pair with d_ij < r_i + r_j + 2 pad is pushed apart along its centre line to
+//      separation r_i + r_j + 2 pad, moved in inverse proportion to volume (a large particle moves
+//      less); the pushes a particle gets in one sweep are summed, multiplied by kRelaxOmega (0.5,
+//      under-relaxation: a particle squeezed from several sides does not overshoot), and capped
+//      at step_cap x its radius (no particle jumps across its neighbours);
+//   4. particles are projected back inside the walls (drum: distance from the axis <=
+//      R - r - 1.5 wall_pad; planes: distance >= r + 1.5 wall_pad) and wrapped along periodic axes.
+// Plain serial loops in a fixed order: the result does not depend on the thread count.
+// Coincident centres are separated along +x (then the pair order decides the direction).
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include "dem/domain.hpp"
+#include "dem/walls.hpp"
+
+namespace dem {
+
+constexpr double kRelaxOmega = 0.5;  ///< under-relaxation of the summed pushes per sweep [-]
+
+struct PairOverlap {
+  double overlap = 0;   ///< r_i + r_j - d [m] (<= 0: no pair touches; then a, b = -1)
+  double fraction = 0;  ///< overlap / min(r_i, r_j) [-]
+  long a = -1, b = -1;  ///< particle indices, a < b
+};
+struct WallOverlap {
+  double overlap = 0;   ///< r - distance to the wall [m] (<= 0: none touches; then index = -1)
+  double fraction = 0;  ///< overlap / r [-]
+  long index = -1;      ///< particle index
+  int wall = -1;        ///< WallSet numbering: planes first, then the drum
+};
+
+/// x: n*3 interleaved positions; radius: n.
+PairOverlap largestPairOverlap(const std::vector<double>& x, const std::vector<double>& radius, const Domain& dom);
+WallOverlap largestWallOverlap(const std::vector<double>& x, const std::vector<double>& radius, const WallSet& walls);
+
+struct RelaxSpec {
+  double target = 0.01;      ///< stop when every overlap <= target x the smaller radius (walls: x r)
+  double pad = 0;            ///< [m] surface gap kept between particles (measured at r_i + r_j + pad)
+  double wall_pad = 0;       ///< [m] gap kept to the walls
+  double step_cap = 0.1;     ///< largest displacement per sweep / own radius
+  long max_iterations = 10000;
+};
+struct RelaxResult {
+  bool converged = false;
+  long iterations = 0;          ///< sweeps that moved particles
+  double initial_fraction = 0;  ///< largest pair overlap (with pad) / smaller radius before
+  double final_fraction = 0;    ///< ... after (the largest of pairs and walls)
+  double largest_displacement = 0;  ///< [m] largest distance a particle moved in all
+};
+
+/// Moves x in place (see the header comment); never throws on non-convergence (converged =
+/// false, x is the last sweep's state).
+RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& radius, const Domain& dom,
+                          const WallSet& walls, const RelaxSpec& spec);
+
+}  // namespace dem
