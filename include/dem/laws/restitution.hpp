@@ -21,12 +21,26 @@
 //    which is Thornton's closed form (J. Appl. Mech. 64 (1997) 383, his coefficient of restitution
 //    for elastic-perfectly-plastic spheres); e = 1 for V_i <= V_y.
 //
+// Elastic adhesive (JKR) impact (laws/thornton_ning.hpp with no yield and no damping; Thornton &
+// Ning, Powder Technol. 99 (1998) 154). The contact snaps in at alpha = 0 and follows the stable
+// JKR branch in and out; loading and unloading above alpha = 0 are the same curve, so the only
+// loss is the work of stretching the neck from alpha = 0 to the displacement-controlled
+// separation alpha_f = -3 a_f^2/R*. With tau = sqrt(a/a_f), F = F_c (tau^6/9 - 2 tau^3/3) and
+// alpha = (a_f^2/R*)(tau^4 - 4 tau) (thornton_ning.hpp), tau from 1 (alpha_f) to 4^{1/3} (alpha = 0):
+//   W = int_{alpha_f}^{0} -F dalpha = -(F_c a_f^2/R*) int_1^{4^{1/3}} (tau^6/9 - 2 tau^3/3)(4 tau^3 - 4) dtau
+//     = ((8/5) 4^{1/3} + 4/15) F_c a_f^2/R* = 2.8065 F_c a_f^2/R*   (derived here),
+// the sticking velocity (1/2) m* V_s^2 = W, V_s = sqrt(2 W/m*) (= Thornton & Ning's
+// 1.84 (Gamma^5/(rho^3 E*^2 R^5))^{1/6} for a sphere on a wall, their 1.84 quoted to 3 digits),
+// and above it e = sqrt(1 - (V_s/V)^2) (the loss W does not depend on V); below it the particle
+// is captured (e = 0).
+//
 // Rayleigh time step (dissertation eq. 4.3, Thornton & Randall; the constant alpha of eq. 4.3
 // written as the usual fit 0.1631 nu + 0.8766 of the Rayleigh-wave speed):
 //   dt_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766).
 #pragma once
 #include "dem/laws/hertz.hpp"
 #include "dem/laws/thornton.hpp"
+#include "dem/laws/thornton_ning.hpp"
 
 namespace dem {
 
@@ -74,6 +88,24 @@ KOKKOS_INLINE_FUNCTION real thorntonRestitution(real x) {
 KOKKOS_INLINE_FUNCTION real thorntonMaxForceRatio(real x) {
   if (!(x > real(1))) return math::pow(math::max(x, real(0)), real(1.2));
   return math::sqrt((real(6) * x * x - real(1)) / real(5));
+}
+
+/// Work lost by an elastic JKR contact from snap-in to separation, W = 2.8065 F_c a_f^2/R* [J].
+KOKKOS_INLINE_FUNCTION real jkrSeparationWork(real R_star, real E_star, real Gamma) {
+  const real af = jkr::separationRadius(R_star, E_star, Gamma);
+  const real c = real(1.6) * math::cbrt(real(4)) + real(4) / real(15);
+  return c * jkr::pullOff(R_star, Gamma) * af * af / R_star;
+}
+
+/// Elastic JKR sticking velocity V_s = sqrt(2 W/m*) (Thornton & Ning 1998) [m/s].
+KOKKOS_INLINE_FUNCTION real jkrStickingVelocity(real m_star, real R_star, real E_star, real Gamma) {
+  return math::sqrt(real(2) * jkrSeparationWork(R_star, E_star, Gamma) / m_star);
+}
+
+/// Elastic JKR coefficient of restitution at x = V/V_s: sqrt(1 - 1/x^2), 0 (captured) for x <= 1.
+KOKKOS_INLINE_FUNCTION real jkrElasticRestitution(real x) {
+  if (!(x > real(1))) return real(0);
+  return math::sqrt(real(1) - real(1) / (x * x));
 }
 
 /// Rayleigh time step dt_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (eq. 4.3) [s].
