@@ -8,7 +8,9 @@
 #include <iostream>
 #include <thread>
 
+#include "analysis/phase.hpp"
 #include "checkpoint.hpp"
+#include "output/phase_diagram.hpp"
 #include "run.hpp"
 #include "signals.hpp"
 #include "scene.hpp"
@@ -27,6 +29,46 @@ void initKokkos(int threads) {
   if (threads > 0) a.num_threads = threads;
   Kokkos::initialize(a);
 #endif
+}
+
+/// `dem phase`: the dimensionless analysis of a scene (table or JSON) and/or a phase-diagram PNG.
+int phaseCommand(const std::string& scene_path, const std::vector<std::string>& sets, double shear, double lambda2,
+                 bool json, const std::string& diagram, const std::string& kind, double alpha) {
+  namespace ph = dem::phase;
+  try {
+    if (scene_path.empty()) {
+      if (diagram.empty()) throw dem::SceneError("dem phase: give a SCENE.toml, or --diagram OUT.png for the source's diagram");
+      const ph::Diagram d = kind == "dynamic" ? ph::Diagram::Dynamic : kind == "vdw" ? ph::Diagram::VanDerWaals
+                                                                                     : ph::Diagram::Static;
+      const double a = alpha > 0 ? alpha : 1.0;
+      char t[160];
+      std::snprintf(t, sizeof t, "%s, rho1/rho2 = %.3g", ph::diagramName(d), a);
+      dem::drawPhaseDiagram(diagram, d, a, dem::sourceExperiments(d, a), t);
+      std::cerr << "[dem] phase diagram -> " << diagram << "\n";
+      return 0;
+    }
+    if (alpha > 0) throw dem::SceneError("dem phase: --alpha is for a diagram without a scene (the scene sets it)");
+    const dem::Scene scene = dem::loadScene(scene_path, sets);
+    ph::Options o;
+    o.shear_rate = shear;
+    o.lambda2 = lambda2;
+    const auto reps = ph::analyse(scene, o);
+    std::cout << (json ? ph::reportsJson(reps) + "\n" : ph::formatReports(reps));
+    if (!diagram.empty()) {
+      const ph::Report& r = reps.front();
+      const ph::Diagram d = r.governing;
+      std::vector<dem::PhasePoint> pts = dem::sourceExperiments(d, r.alpha);
+      pts.push_back({"this scene", r.beta, r.x});
+      char t[160];
+      std::snprintf(t, sizeof t, "%s, rho1/rho2 = %.3g", ph::diagramName(d), r.alpha);
+      dem::drawPhaseDiagram(diagram, d, r.alpha, pts, t);
+      std::cerr << "[dem] phase diagram -> " << diagram << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "dem: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
 }
 
 }  // namespace
@@ -53,6 +95,24 @@ int main(int argc, char** argv) {
 
   auto* info = app.add_subcommand("info", "print the Kokkos configuration and the compiled physics");
 
+  auto* ph = app.add_subcommand("phase", "Bond and collision numbers of a binary cohesive scene and its predicted "
+                                         "phase (M: cohesion mixes, E: it segregates); or a phase diagram PNG");
+  std::string ph_scene, ph_diagram, ph_kind = "static";
+  std::vector<std::string> ph_sets;
+  double ph_shear = 0, ph_lambda2 = 1.0, ph_alpha = 0;
+  bool ph_json = false;
+  ph->add_option("scene", ph_scene, "scene TOML file")->check(CLI::ExistingFile);
+  ph->add_option("--set", ph_sets, "override a scene key: dotted.key=value (repeatable)");
+  ph->add_option("--shear-rate", ph_shear, "shear rate for the collision number [1/s] (default: the scene's estimate)")
+      ->check(CLI::PositiveNumber);
+  ph->add_option("--lambda2", ph_lambda2, "the collisional-force constant of eq. 5.2 (default 1)")->check(CLI::PositiveNumber);
+  ph->add_flag("--json", ph_json, "print the analysis as JSON");
+  ph->add_option("--diagram", ph_diagram, "write a phase-diagram PNG (the scene's point marked, or the source's experiments)");
+  ph->add_option("--kind", ph_kind, "diagram without a scene: static, dynamic or vdw")
+      ->check(CLI::IsMember({"static", "dynamic", "vdw"}));
+  ph->add_option("--alpha", ph_alpha, "diagram without a scene: density ratio rho1/rho2 (default 1)")
+      ->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
 
   if (info->parsed()) {
@@ -63,6 +123,8 @@ int main(int argc, char** argv) {
     Kokkos::finalize();
     return 0;
   }
+
+  if (ph->parsed()) return phaseCommand(ph_scene, ph_sets, ph_shear, ph_lambda2, ph_json, ph_diagram, ph_kind, ph_alpha);
 
   dem::Scene scene;
   try {
