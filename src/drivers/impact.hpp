@@ -64,6 +64,7 @@ class ImpactRecord {
       t_end_ = s.time;
       return;
     }
+    if (!s.acting && !touching) return;  // a broken neck still inside the range: no point to draw
     curve_.push_back(s.overlap);
     curve_.push_back(s.Fn);
     max_overlap_ = std::max(max_overlap_, s.overlap);
@@ -86,7 +87,7 @@ class ImpactRecord {
   }
   /// From first touch to the first step with a gap again (the old "contact duration"); -1 if none.
   double surfaceContactTime() const { return t_surface_sep_ >= 0 ? t_surface_sep_ - t_touch_ : -1.0; }
-  /// (overlap, normal force) pairs of every interacting step, negative overlaps included.
+  /// (overlap, normal force) of every step with a force or an overlap, negative overlaps included.
   const std::vector<double>& curve() const { return curve_; }
   double maxOverlap() const { return max_overlap_; }
   double minOverlap() const { return min_overlap_; }
