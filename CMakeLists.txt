@@ -65,6 +65,9 @@ endif()
 
 add_executable(dem src/main.cpp)
 target_link_libraries(dem PRIVATE dem::core)
+# The studies' figure tool (bench/science/): curves from CSV columns and PNG montages.
+add_executable(dem_figure tools/dem_figure.cpp)
+target_link_libraries(dem_figure PRIVATE dem::core)
 
 if(DEM_ENABLE_TESTS)
   enable_testing()

@@ -8,6 +8,9 @@
 #include <vector>
 
 #include "analysis.hpp"
+#include "analysis/mixing.hpp"
+#include "analysis/phase.hpp"
+#include "analysis/stationary.hpp"
 #include "output/images.hpp"
 #include "output/series.hpp"
 #include "output/snapshot_writer.hpp"
@@ -234,18 +237,24 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   const double is_cell = scene.tumbler.segregation_cells > 0 ? scene.tumbler.diameter / scene.tumbler.segregation_cells
                                                              : 3.0 * 2.0 * rmax;
   CsvWriter series(opt.out_dir + "/series.csv",
-                   {"time", "revolutions", "kinetic_energy", "contacts", "intensity_of_segregation", "angle_of_repose_deg"});
+                   {"time", "revolutions", "kinetic_energy", "contacts", "intensity_of_segregation", "angle_of_repose_deg",
+                    "is_li", "lacey_index"});
   const double rev_period = 60.0 / scene.tumbler.rpm;
-  std::vector<std::pair<double, double>> is_curve;
-  double last_is = 0, last_angle = 0;
+  std::vector<std::pair<double, double>> is_curve;  // (revolutions, IS) of this run segment
+  std::vector<double> is_li_curve;
+  double last_is = 0, last_is_li = 0, last_angle = 0;
   auto analyse = [&]() {
     std::vector<double> x(size_t(hs.n())), y(size_t(hs.n())), r(size_t(hs.n()));
     std::vector<int> sp(size_t(hs.n()));
     for (index_t i = 0; i < hs.n(); ++i) { x[i] = hs.x(i, 0); y[i] = hs.x(i, 1); r[i] = hs.radius(i); sp[i] = hs.species(i); }
-    last_is = intensityOfSegregation(x, y, r, sp, R, is_cell);
+    const SegregationStats st = segregationStats(x, y, r, sp, R, is_cell);
+    last_is = st.is;
+    last_is_li = st.is_li;
     last_angle = dynamicAngleOfRepose(x, y, r, R);
-    series.row({sim.time(), sim.time() / rev_period, hs.kineticEnergy(), double(sim.contactCount()), last_is, last_angle});
+    series.row({sim.time(), sim.time() / rev_period, hs.kineticEnergy(), double(sim.contactCount()), last_is, last_angle,
+                st.is_li, laceyIndex(st)});
     is_curve.emplace_back(sim.time() / rev_period, last_is);
+    is_li_curve.push_back(st.is_li);
   };
   auto draw = [&](const std::string& path) {
     char title[160];
@@ -308,7 +317,33 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   j["neighbour_rebuilds"] = sim.rebuilds();
   j["final_intensity_of_segregation"] = last_is;
   j["initial_intensity_of_segregation"] = is_curve.empty() ? 0.0 : is_curve.front().second;
+  j["final_intensity_of_segregation_li"] = last_is_li;
   j["dynamic_angle_of_repose_deg"] = last_angle;
+  {  // the asymptotic state: block-averaged IS over the last half of this run segment (src/analysis/stationary.hpp)
+    std::vector<double> rev, is, isli;
+    for (size_t k = 0; k < is_curve.size(); ++k) {
+      rev.push_back(is_curve[k].first);
+      is.push_back(is_curve[k].second);
+      isli.push_back(is_li_curve[k]);
+    }
+    const double span = rev.empty() ? 0.0 : rev.back() - rev.front();
+    if (span > 0) {
+      auto stat = [&](const std::vector<double>& v) {
+        const WindowStats w = windowStats(rev, v, 0.5 * span, 4);
+        return nlohmann::json{{"mean", w.mean}, {"standard_error", w.sem}, {"first_block", w.first_block},
+                              {"last_block", w.last_block}, {"samples", w.samples}, {"stationary", w.stationary}};
+      };
+      j["asymptotic"] = {{"window_revolutions", {rev.back() - 0.5 * span, rev.back()}}, {"blocks", 4},
+                         {"intensity_of_segregation", stat(is)}, {"intensity_of_segregation_li", stat(isli)}};
+    }
+  }
+  if (scene.cohesion.capillary || scene.cohesion.van_der_waals || scene.normal == NormalModel::ThorntonNing) {
+    try {
+      j["phase_prediction"] = nlohmann::json::parse(phase::reportsJson(phase::analyse(scene)));
+    } catch (const SceneError& e) {  // e.g. not a binary mixture: say why instead of a prediction
+      j["phase_prediction"] = {{"unavailable", e.what()}};
+    }
+  }
   j["final_contacts"] = sim.contactCount();
   j["final_listed_pairs"] = sim.contacts().n_slots;
   const KineticEnergy ke = hs.kinetic();

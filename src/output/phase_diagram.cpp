@@ -45,7 +45,7 @@ void drawPhaseDiagram(const std::string& path, phase::Diagram d, double alpha, c
   if (!(alpha > 0)) throw std::invalid_argument("drawPhaseDiagram: density ratio alpha must be > 0");
   Canvas canvas(width, height);
   cairo_t* cr = canvas.cr.get();
-  const double left = 80, right = 30, top = 50, bottom = 70;
+  const double left = 80, right = 30, top = 62, bottom = 70;
   const double pw = width - left - right, ph = height - top - bottom;
   auto px = [&](double beta) { return left + beta * pw; };
   auto py = [&](double x) { return top + (1.0 - x / kXmax) * ph; };
@@ -125,7 +125,7 @@ void drawPhaseDiagram(const std::string& path, phase::Diagram d, double alpha, c
   drawText(cr, d == phase::Diagram::VanDerWaals ? "sqrt(Gamma1/Gamma2)" : "cos(theta1)/cos(theta2)", 22, top + 0.5 * ph,
            0.5, 0.5, 15, -M_PI / 2);
   drawText(cr, title, 0.5 * width, 14, 0.5, 0.0, 16);
-  drawText(cr, "grey: M phase (both R < 1); white: E; dashed: max R = 1.5, 2, 3", left + 6, top + 6, 0.0, 0.0, 12);
+  drawText(cr, "grey: M phase (both R < 1); white: E; dashed: max R = 1.5, 2, 3; points: blue M, red E", 0.5 * width, 36, 0.5, 0.0, 12);
 
   // Points.
   for (const auto& p : points) {

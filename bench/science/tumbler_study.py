@@ -1,0 +1,256 @@
+#!/usr/bin/env python3
+"""The source's tumbler reproductions 6.8a-d (Li 2005, sec. 6.5, table 3), run to their asymptotic
+state, compared with the Bond-number phase prediction (`dem phase`).
+
+    bench/science/tumbler_study.py [--quick] [--workers 2] [--runs DIR] [--out DIR] [--only 6.8a,6.8b]
+
+Runs (scenes/li2005/tumbler_6.8*.toml, one thread each, `--workers` at a time) go to --runs
+(default runs/science/tumbler; snapshots and checkpoints, not committed). The summarised results
+go to --out (default docs/science/tumbler, committed): table.csv, table.md, is_<case>.csv,
+is_vs_revolutions.png, change_vs_R.png (as fig. 20), end_states.png (as fig. 21), timing.json.
+
+Resumable: a case with a summary.json is done; an interrupted one (Ctrl-C, SIGTERM or a killed
+session: every run writes checkpoint.h5 every 5 minutes of wall time) continues from its newest
+checkpoint into <case>/resume_<k>/. Run it again with the same arguments to continue.
+
+Statistics (the same as src/analysis/stationary.hpp, so the per-run summary.json agrees): IS is
+eq. 6.11 verbatim (`is_li`: the standard deviation of the cell concentrations, not normalised, as
+tables 2-3 report it). The asymptotic IS is the block average over the last half of the run (4 blocks
+of >= 1 revolution in the full study), with the standard error of the block means; stationary when
+the first and last blocks differ by less than 2 sqrt(2) block standard deviations. change % is
+eq. 6.12, (IS_dry - IS_wet)/IS_dry x 100, its uncertainty propagated from both standard errors.
+
+--quick: 0.04 revolutions per case with dense sampling: a smoke test of the whole pipeline (CI).
+"""
+import argparse
+import concurrent.futures as cf
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCENES = os.path.join(ROOT, "scenes", "li2005")
+
+# case -> (scene, extra --set overrides). The "-stiff" pair repeats 6.8a/b with 4x the Young's
+# modulus (yield stress scaled by 4^0.8 to keep Thornton's yield velocity): does the sign of the
+# change depend on the softness we chose?
+STIFF = ["species.0.youngs_modulus=4.0e7", "species.1.youngs_modulus=4.0e7", "wall.youngs_modulus=4.0e7",
+         "species.0.yield_stress=1.18e6", "species.1.yield_stress=1.18e6"]
+CASES = {
+    "6.8a": ("tumbler_6.8a.toml", []),
+    "6.8b": ("tumbler_6.8b.toml", []),
+    "6.8c": ("tumbler_6.8c.toml", []),
+    "6.8d": ("tumbler_6.8d.toml", []),
+    "6.8a-stiff": ("tumbler_6.8a.toml", STIFF),
+    "6.8b-stiff": ("tumbler_6.8b.toml", STIFF),
+}
+# (dry, wet, the source's IS dry, IS wet, change %)
+PAIRS = [("6.8a", "6.8b", 0.39, 0.30, 23.0), ("6.8c", "6.8d", 0.25, 0.33, -29.0),
+         ("6.8a-stiff", "6.8b-stiff", 0.39, 0.30, 23.0)]
+
+
+def segments(runs, case):
+    """The run directories of a case, oldest first: <case>/, <case>/resume_1/, ..."""
+    d = os.path.join(runs, case)
+    out = [d] if os.path.isdir(d) else []
+    k = 1
+    while os.path.isdir(os.path.join(d, "resume_%d" % k)):
+        out.append(os.path.join(d, "resume_%d" % k))
+        k += 1
+    return out
+
+
+def run_case(dem, runs, case, revs, quick):
+    scene, sets = CASES[case]
+    segs = segments(runs, case)
+    if segs and os.path.exists(os.path.join(segs[-1], "summary.json")):
+        return case, "done before", 0.0
+    base = [dem, "run", "--threads", "1", "--quiet"]
+    t0 = time.time()
+    if segs and os.path.exists(os.path.join(segs[-1], "checkpoint.h5")):
+        out = os.path.join(runs, case, "resume_%d" % len(segs))
+        cmd = base + ["--resume", os.path.join(segs[-1], "checkpoint.h5"), "--out", out, "--force"]
+        how = "resumed"
+    else:
+        cmd = base + [os.path.join(SCENES, scene), "--out", os.path.join(runs, case), "--force",
+                      "--set", "tumbler.revolutions=%g" % revs]
+        for s in sets:
+            cmd += ["--set", s]
+        if quick:
+            cmd += ["--set", "run.series_interval=0.002", "--set", "run.snapshot_interval=0.05"]
+        how = "ran"
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError("%s: %s exited %d:\n%s" % (case, " ".join(cmd), r.returncode, r.stderr[-2000:]))
+    return case, how, time.time() - t0
+
+
+def read_series(runs, case):
+    """revolutions and is_li over all segments (a resumed segment repeats no earlier row)."""
+    rev, isl = [], []
+    for d in segments(runs, case):
+        with open(os.path.join(d, "series.csv")) as f:
+            for row in csv.DictReader(f):
+                x = float(row["revolutions"])
+                if rev and x <= rev[-1]:
+                    continue
+                rev.append(x)
+                isl.append(float(row["is_li"]))
+    return rev, isl
+
+
+def window_stats(t, v, window, blocks=4):
+    """Block-averaged mean of the last `window` of t (src/analysis/stationary.hpp)."""
+    t0 = t[-1] - window
+    sums, cnt = [0.0] * blocks, [0] * blocks
+    for x, y in zip(t, v):
+        if x < t0 or not math.isfinite(y):
+            continue
+        k = min(blocks - 1, max(0, int((x - t0) / window * blocks)))
+        sums[k] += y
+        cnt[k] += 1
+    if min(cnt) == 0:
+        return None
+    m = [s / c for s, c in zip(sums, cnt)]
+    mean = sum(m) / blocks
+    sd = math.sqrt(sum((x - mean) ** 2 for x in m) / (blocks - 1))
+    return {"mean": mean, "sem": sd / math.sqrt(blocks), "first": m[0], "last": m[-1], "block_sd": sd,
+            "stationary": abs(m[-1] - m[0]) <= 2 * math.sqrt(2) * sd, "window": [t0, t[-1]], "samples": sum(cnt)}
+
+
+def phase_of(dem, case):
+    scene, sets = CASES[case]
+    cmd = [dem, "phase", os.path.join(SCENES, scene), "--json"]
+    for s in sets:
+        cmd += ["--set", s]
+    r = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    rep = json.loads(r.stdout)[0]
+    return rep["static"]["R1"], rep["static"]["R2"], rep["predicted_phase"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--dem", default=os.path.join(ROOT, "build", "openmp", "dem"))
+    ap.add_argument("--figure", default=None, help="dem_figure binary (default: next to --dem)")
+    ap.add_argument("--runs", default=None)
+    ap.add_argument("--out", default=None)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--revolutions", type=float, default=None, help="per case (default 8; quick 0.04)")
+    ap.add_argument("--only", default="", help="comma-separated cases (default: all)")
+    a = ap.parse_args()
+    revs = a.revolutions or (0.04 if a.quick else 8.0)
+    runs = a.runs or os.path.join(ROOT, "runs", "science", "tumbler_quick" if a.quick else "tumbler")
+    out = a.out or (os.path.join(runs, "results") if a.quick else os.path.join(ROOT, "docs", "science", "tumbler"))
+    fig = a.figure or os.path.join(os.path.dirname(a.dem), "dem_figure")
+    cases = [c for c in CASES if not a.only or c in a.only.split(",")]
+    os.makedirs(runs, exist_ok=True)
+    os.makedirs(out, exist_ok=True)
+    t_start = time.time()
+    print("# %s: %d cases, %g revolutions each, %d workers, runs in %s" % (time.strftime("%FT%TZ", time.gmtime()),
+          len(cases), revs, a.workers, runs), flush=True)
+    failed = []
+    with cf.ThreadPoolExecutor(max_workers=a.workers) as ex:
+        futs = [ex.submit(run_case, a.dem, runs, c, revs, a.quick) for c in cases]
+        for f in cf.as_completed(futs):
+            try:
+                case, how, wall = f.result()
+                print("  %-11s %s (%.0f s)" % (case, how, wall), flush=True)
+            except RuntimeError as e:
+                failed.append(str(e))
+                print("  FAILED: %s" % e, file=sys.stderr, flush=True)
+    study_wall = time.time() - t_start
+
+    # Per case: the IS series (committed as CSV) and its asymptotic statistics.
+    stats, timing = {}, {}
+    for c in cases:
+        segs = segments(runs, c)
+        if not segs or not os.path.exists(os.path.join(segs[-1], "summary.json")):
+            continue
+        rev, isl = read_series(runs, c)
+        with open(os.path.join(out, "is_%s.csv" % c), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["revolutions", "is_li"])
+            w.writerows(zip(rev, isl))
+        span = rev[-1] - rev[0]
+        stats[c] = window_stats(rev, isl, 0.5 * span)
+        walls = [json.load(open(os.path.join(d, "summary.json")))["wall_seconds"]
+                 for d in segs if os.path.exists(os.path.join(d, "summary.json"))]
+        summ = json.load(open(os.path.join(segs[-1], "summary.json")))
+        timing[c] = {"particles": summ["particles"], "revolutions": summ["revolutions"],
+                     "wall_seconds_last_segment": walls[-1], "segments": len(segs)}
+
+    rows = []
+    for dry, wet, src_dry, src_wet, src_change in PAIRS:
+        if dry not in stats or wet not in stats or not stats[dry] or not stats[wet]:
+            continue
+        r1, r2, ph = phase_of(a.dem, wet)
+        d, w = stats[dry], stats[wet]
+        ch = (d["mean"] - w["mean"]) / d["mean"] * 100
+        err = 100 * math.hypot(w["mean"] / d["mean"] ** 2 * d["sem"], w["sem"] / d["mean"])
+        agrees = (ch > 0) == (ph == "M")
+        rows.append({"pair": "%s -> %s" % (dry, wet), "R1": r1, "R2": r2, "predicted_phase": ph,
+                     "is_dry": d["mean"], "is_dry_sem": d["sem"], "is_wet": w["mean"], "is_wet_sem": w["sem"],
+                     "change_percent": ch, "change_sem": err, "significant": abs(ch) > 2 * err,
+                     "sign_agrees": agrees, "dry_stationary": d["stationary"], "wet_stationary": w["stationary"],
+                     "source_is_dry": src_dry, "source_is_wet": src_wet, "source_change_percent": src_change})
+    with open(os.path.join(out, "table.csv"), "w", newline="") as f:
+        if rows:
+            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+            w.writeheader()
+            w.writerows(rows)
+    with open(os.path.join(out, "table.md"), "w") as f:
+        f.write("| pair | R1 | R2 | predicted | IS dry | IS wet | change % (eq. 6.12) | sign as predicted | "
+                "source: IS dry -> wet, change |\n|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            f.write("| %s | %.2f | %.2f | %s | %.3f ± %.3f%s | %.3f ± %.3f%s | %+.1f ± %.1f%s | %s | %.2f -> %.2f, %+.0f %% |\n" % (
+                r["pair"], r["R1"], r["R2"], r["predicted_phase"], r["is_dry"], r["is_dry_sem"],
+                "" if r["dry_stationary"] else " (not stationary)", r["is_wet"], r["is_wet_sem"],
+                "" if r["wet_stationary"] else " (not stationary)", r["change_percent"], r["change_sem"],
+                "" if r["significant"] else " (within 2 sigma of 0)", "yes" if r["sign_agrees"] else "**no**",
+                r["source_is_dry"], r["source_is_wet"], r["source_change_percent"]))
+    json.dump({"study_wall_seconds_this_invocation": study_wall, "revolutions": revs, "workers": a.workers,
+               "machine": "%s, %d cores" % (os.uname().nodename, os.cpu_count()), "cases": timing,
+               "statistics": stats}, open(os.path.join(out, "timing.json"), "w"), indent=1)
+
+    # Figures (dem_figure: the engine's cairo plotting).
+    if os.access(fig, os.X_OK) and stats:
+        series = ["%s=%s:revolutions:is_li" % (c, os.path.join(out, "is_%s.csv" % c)) for c in cases if c in stats]
+        subprocess.run([fig, "xy", os.path.join(out, "is_vs_revolutions.png"), "--title",
+                        "Intensity of segregation (eq. 6.11) against revolutions", "--xlabel", "revolutions",
+                        "--ylabel", "IS"] + series, check=True)
+        with open(os.path.join(out, "change_vs_R.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["pair", "R1", "R2", "change_percent"])
+            for r in rows:
+                w.writerow([r["pair"], r["R1"], r["R2"], r["change_percent"]])
+        if rows:
+            cv = os.path.join(out, "change_vs_R.csv")
+            subprocess.run([fig, "xy", os.path.join(out, "change_vs_R.png"), "--scatter", "--hline", "0",
+                            "--title", "Mixing extent change against R (as fig. 20): >0 more mixed",
+                            "--xlabel", "R1, R2 (static, eq. 6.4-6.5)", "--ylabel", "change % (eq. 6.12)",
+                            "R1=%s:R1:change_percent" % cv, "R2=%s:R2:change_percent" % cv], check=True)
+        tiles = []
+        for dry, wet, *_ in PAIRS:
+            for c in (dry, wet):
+                if stats.get(c):
+                    segs = segments(runs, c)
+                    tiles.append("%s %s, IS %.3f=%s" % (c, "dry" if c == dry else "wet", stats[c]["mean"],
+                                                        os.path.join(segs[-1], "drum.png")))
+        if tiles:
+            subprocess.run([fig, "montage", os.path.join(out, "end_states.png"), "--columns", "2", "--title",
+                            "End states (as fig. 21): dry | wet, %g revolutions" % revs] + tiles, check=True)
+    else:
+        print("tumbler_study: no dem_figure at %s: tables only" % fig, file=sys.stderr)
+    print(open(os.path.join(out, "table.md")).read())
+    print("# study wall time (this invocation): %.0f s; results in %s" % (study_wall, out))
+    if failed:
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
