@@ -73,10 +73,10 @@ double bedAreaLeftOf(double R, double h, double X) {
 }
 
 
-/// initial = "mixed": species drawn per particle (a shuffled list of the exact counts), centres
-/// uniform at random in the drum segment that holds the solids at kRandomStartSolidFraction, then
-/// pushed apart (relaxOverlaps, dynamics frozen) until every gap is >= `gap` and every particle
-/// >= `clear` inside the drum wall.
+/// initial = "mixed": species drawn per particle (a shuffled list of the exact counts) onto the
+/// lowest sites of a jittered simple cubic lattice whose spacing holds the mean particle volume at
+/// kRandomStartSolidFraction, then pushed apart (relaxOverlaps, dynamics frozen) until every gap
+/// is >= `gap` and every particle >= `clear` inside the drum wall.
 TumblerFill fillRandomMixture(const TumblerSpec& t, const std::vector<SpeciesSpec>& species,
                               unsigned long long seed, const std::vector<long>& count, TumblerFill out) {
   const double R = 0.5 * t.diameter, gap = out.min_gap, clear = out.wall_clearance;
@@ -87,33 +87,46 @@ TumblerFill fillRandomMixture(const TumblerSpec& t, const std::vector<SpeciesSpe
     r_max = std::max(r_max, species[s].radius);
     label.insert(label.end(), std::size_t(std::max(0L, count[s])), int(s));
   }
-  const double region = solids / (kRandomStartSolidFraction * t.depth * kPi * R * R);
-  if (region > kRandomStartMaxRegion) {
+  const std::size_t n = label.size();
+  auto cannotFit = [&](const std::string& why) {
     std::ostringstream msg;
-    msg << "cannot fit the bed: the random mixed start needs " << region
-        << " of the drum cross-section at solid fraction " << kRandomStartSolidFraction << " (at most "
-        << kRandomStartMaxRegion << "; drum diameter " << t.diameter << " m, depth " << t.depth
+    msg << "cannot fit the bed: " << why << " (drum diameter " << t.diameter << " m, depth " << t.depth
         << " m, fill_fraction " << t.fill_fraction << "); lower fill_fraction or enlarge the drum";
     throw std::invalid_argument("fillTumbler: " + msg.str());
-  }
-  const double h = segmentHeightForFraction(R, region);
+  };
+  if (n == 0) return out;
   std::mt19937_64 rng(seed);
-  for (std::size_t i = label.size(); i > 1; --i) {  // Fisher-Yates (library-independent draws)
+  for (std::size_t i = n; i > 1; --i) {  // Fisher-Yates (library-independent draws)
     const std::size_t j = std::min(i - 1, std::size_t(uniform01(rng) * double(i)));
     std::swap(label[i - 1], label[j]);
   }
-  const std::size_t n = label.size();
+  // Lattice: spacing a in x and y, depth / floor(depth / a) along z; sites a clearance inside the
+  // wall for the largest particle; the lowest n sites (random order within a row) get the labels.
+  const double a = std::cbrt(solids / double(n) / kRandomStartSolidFraction);
+  const int nz = int(std::floor(t.depth / a));
+  if (nz < 1) cannotFit("the depth is below one lattice spacing of the random start");
+  const double az = t.depth / nz, rc = R - clear - r_max - 0.15 * a * std::sqrt(2.0);
+  const int m = int(std::ceil(R / a));
+  struct Site { int j; double key, x, y, z; };
+  std::vector<Site> sites;
+  for (int j = -m; j <= m; ++j)
+    for (int i = -m; i <= m; ++i)
+      for (int k = 0; k < nz; ++k) {
+        const double x = i * a, y = j * a;
+        if (x * x + y * y <= rc * rc) sites.push_back({j, uniform01(rng), x, y, (k + 0.5) * az});
+      }
+  if (sites.size() < n || double(n) > kRandomStartMaxRegion * double(sites.size()) / (kPi * rc * rc) * (kPi * R * R))
+    cannotFit("the random mixed start needs " + std::to_string(n) + " lattice sites at solid fraction " +
+              std::to_string(kRandomStartSolidFraction) + ", more than " + std::to_string(kRandomStartMaxRegion) +
+              " of the drum cross-section holds");
+  std::stable_sort(sites.begin(), sites.end(),
+                   [](const Site& p, const Site& q) { return p.j != q.j ? p.j < q.j : p.key < q.key; });
   std::vector<double> x(3 * n), radius(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double r = species[std::size_t(label[i])].radius, Rc = R - clear - r;
-    const double ytop = std::min(Rc, std::max(h, -Rc + 2 * r_max));
-    double px, py;
-    do {
-      px = Rc * (2 * uniform01(rng) - 1);
-      py = -Rc + (ytop + Rc) * uniform01(rng);
-    } while (px * px + py * py > Rc * Rc);
-    x[3 * i] = px, x[3 * i + 1] = py, x[3 * i + 2] = t.depth * uniform01(rng);
-    radius[i] = r;
+    radius[i] = species[std::size_t(label[i])].radius;
+    x[3 * i] = sites[i].x + 0.15 * a * (2 * uniform01(rng) - 1);
+    x[3 * i + 1] = sites[i].y + 0.15 * a * (2 * uniform01(rng) - 1);
+    x[3 * i + 2] = sites[i].z + 0.15 * az * (2 * uniform01(rng) - 1);
   }
   Domain dom;
   for (int k = 0; k < 2; ++k) dom.lo[k] = -R - 2 * r_max, dom.hi[k] = R + 2 * r_max;
@@ -127,14 +140,9 @@ TumblerFill fillRandomMixture(const TumblerSpec& t, const std::vector<SpeciesSpe
   rs.wall_pad = clear;
   rs.max_iterations = kRandomStartMaxSweeps;
   const RelaxResult rr = relaxOverlaps(x, radius, dom, walls, rs);
-  if (!rr.converged) {
-    std::ostringstream msg;
-    msg << "cannot fit the bed: the random mixed start still overlaps after " << rr.iterations
-        << " push-apart sweeps (largest overlap " << rr.final_fraction << " x the smaller radius; drum diameter "
-        << t.diameter << " m, depth " << t.depth << " m, fill_fraction " << t.fill_fraction
-        << "); lower fill_fraction or enlarge the drum";
-    throw std::invalid_argument("fillTumbler: " + msg.str());
-  }
+  if (!rr.converged)
+    cannotFit("the random mixed start still overlaps after " + std::to_string(rr.iterations) +
+              " push-apart sweeps (largest overlap " + std::to_string(rr.final_fraction) + " x the smaller radius)");
   out.relax_sweeps = rr.iterations;
   for (std::size_t i = 0; i < n; ++i) {
     out.x.push_back(x[3 * i]);

@@ -30,18 +30,20 @@
 //  initial = "segregated": vertical bands, species 0 leftmost, species 1 to its right, ...; the
 //                          band edges x_k split the settled segment's area by cumulative volume
 //                          fraction. Particles keep gap/2 from every interior band edge.
-//  initial = "mixed":      a random mixture, no lattice: the species of the particles are a
-//                          random permutation of the exact counts N_s, the centres are uniform at
-//                          random (independent of species) in the drum segment that holds the
-//                          solids at kRandomStartSolidFraction (0.40), at least r + wall clearance
-//                          inside the wall, and are then pushed apart with the dynamics frozen
+//  initial = "mixed":      a random mixture: the species of the particles are a random
+//                          permutation of the exact counts N_s, laid onto the lowest sites (random
+//                          order within a row) of a simple cubic lattice whose spacing
+//                          a = (mean particle volume / kRandomStartSolidFraction)^(1/3) holds the
+//                          solids at a solid fraction of 0.40, each jittered uniformly by +-0.15 a
+//                          per axis; the lattice is then pushed apart with the dynamics frozen
 //                          (relaxOverlaps, src/relax_overlaps.hpp: at most kRandomStartMaxSweeps
-//                          sweeps) until every surface gap is >= gap and every particle is
-//                          >= kWallClearance r_min inside the wall. The push-apart moves each
-//                          particle locally and never looks at species, so each cell's
-//                          composition is binomial (IS of the start at the random floor). The
-//                          segment must be at most kRandomStartMaxRegion (0.9) of the drum
-//                          cross-section (fill_fraction up to ~0.6).
+//                          sweeps; ~60-100 for 1.5e3-1e5 particles of ratio 0.67-1, ~340 for
+//                          ratio 0.25) until every surface gap is >= gap and every particle is
+//                          >= kWallClearance r_min inside the wall. Site and species are drawn
+//                          independently and the push-apart never looks at species, so each
+//                          cell's composition is binomial (IS of the start at the random floor).
+//                          The sites needed must lie within kRandomStartMaxRegion (0.9) of the
+//                          drum cross-section (fill_fraction up to ~0.6).
 //
 // Throws std::invalid_argument on bad input or when the particles cannot fit in the drum.
 #pragma once

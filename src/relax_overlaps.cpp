@@ -160,20 +160,55 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
     return res;
   }
   const std::vector<double> x0 = x;
-  const double cell = 2 * maxRadius(radius) + 2 * spec.pad;
-  std::vector<double> disp(3 * np), vol(np);
+  double r_min = radius[0], r_max = 0;
+  for (double r : radius) r_min = std::min(r_min, r), r_max = std::max(r_max, r);
+  // Verlet list: pairs closer than r_i + r_j + 2 pad + skin at the build; rebuilt once a particle
+  // has moved skin/2 since, so no pair that can reach push distance is ever missed.
+  const double skin = 0.25 * (r_min + r_max) + 0.5 * spec.target * r_max;
+  std::vector<double> disp(3 * np), vol(np), xref;
   for (std::size_t i = 0; i < np; ++i) vol[i] = radius[i] * radius[i] * radius[i];
-  Grid g;
+  std::vector<std::size_t> pi, pj;
+  auto minImage = [&](std::size_t i, std::size_t j, double* d) {
+    for (int k = 0; k < 3; ++k) {
+      d[k] = x[3 * j + k] - x[3 * i + k];
+      if (dom.periodic[k]) d[k] -= dom.length(k) * std::nearbyint(d[k] / dom.length(k));
+    }
+  };
+  auto build = [&] {
+    Grid g;
+    g.build(x, np, (2 * r_max + 2 * spec.pad + 0.5 * spec.target * r_max + skin) * (1 + 1e-9), dom);
+    pi.clear(), pj.clear();
+    g.forPairs(x, [&](std::size_t i, std::size_t j, const double* d) {
+      const double cut = radius[i] + radius[j] + 2 * spec.pad + 0.5 * spec.target * std::min(radius[i], radius[j]) + skin;
+      if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut) pi.push_back(i), pj.push_back(j);
+    });
+    xref = x;
+  };
+  build();
   double nrm[3];
   for (long it = 0;; ++it) {
+    // Rebuild when some particle has moved more than skin/2 since the last build.
+    double moved2 = 0;
+    for (std::size_t i = 0; i < np && it > 0; ++i) {
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        double d = x[3 * i + k] - xref[3 * i + k];
+        if (dom.periodic[k]) d -= dom.length(k) * std::nearbyint(d / dom.length(k));
+        d2 += d * d;
+      }
+      moved2 = std::max(moved2, d2);
+    }
+    if (moved2 > 0.25 * skin * skin) build();
     // Measure (and, unless converged, push) on the current state.
-    g.build(x, np, cell * (1 + 1e-9), dom);
     std::fill(disp.begin(), disp.end(), 0.0);
     double worst = 0;
-    g.forPairs(x, [&](std::size_t i, std::size_t j, const double* d) {
-      const double push_to = radius[i] + radius[j] + 2 * spec.pad;
+    for (std::size_t q = 0; q < pi.size(); ++q) {
+      const std::size_t i = pi[q], j = pj[q];
+      double d[3];
+      minImage(i, j, d);
+      const double push_to = radius[i] + radius[j] + 2 * spec.pad + 0.5 * spec.target * std::min(radius[i], radius[j]);
       const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      if (d2 >= push_to * push_to) return;
+      if (d2 >= push_to * push_to) continue;
       const double dist = std::sqrt(d2);
       worst = std::max(worst, (radius[i] + radius[j] + spec.pad - dist) / std::min(radius[i], radius[j]));
       const double u[3] = {dist > 0 ? d[0] / dist : 1.0, dist > 0 ? d[1] / dist : 0.0, dist > 0 ? d[2] / dist : 0.0};
@@ -182,7 +217,7 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
         disp[3 * i + k] -= delta * wi * u[k];
         disp[3 * j + k] += delta * wj * u[k];
       }
-    });
+    }
     for (std::size_t i = 0; i < np; ++i)
       for (int w = 0; w < walls.count(); ++w)
         worst = std::max(worst, (radius[i] + spec.wall_pad - wallDistance(walls, w, &x[3 * i], nrm)) / radius[i]);

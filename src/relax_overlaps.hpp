@@ -7,15 +7,18 @@
 //
 // relaxOverlaps: deterministic iterative push-apart with the dynamics frozen (velocities and
 // angular velocities are not touched; no forces, no time step). One sweep:
-//   1. bin the particles in a cell grid (counting sort, particles in index order per cell);
+//   1. (re)build a Verlet pair list from a cell grid (counting sort, index order per cell) with a
+//      skin of (r_min + r_max)/4, whenever a particle has moved half the skin since the last build;
 //   2. measure every pair: overlap_ij = r_i + r_j + pad - d_ij; when the largest overlap /
 //      smaller radius is <= target and every wall overlap (r + wall_pad - distance to the wall) is
 //      <= target x r, stop (converged);
-//   3. every pair with d_ij < r_i + r_j + 2 pad is pushed apart along its centre line to
-//      separation r_i + r_j + 2 pad, moved in inverse proportion to volume (a large particle moves
-//      less); the pushes a particle gets in one sweep are summed, multiplied by kRelaxOmega (0.5,
-//      under-relaxation: a particle squeezed from several sides does not overshoot), and capped
-//      at step_cap x its radius (no particle jumps across its neighbours);
+//   3. every pair with d_ij < s_ij = r_i + r_j + 2 pad + target min(r_i, r_j) / 2 is pushed apart
+//      along its centre line to separation s_ij (the margin beyond the acceptance makes the
+//      iteration end in finitely many sweeps), the two moving in inverse proportion to their
+//      volumes (a large particle moves less); the pushes a particle gets in one sweep are summed,
+//      multiplied by kRelaxOmega (0.8, under-relaxation: a particle squeezed from several sides
+//      does not overshoot; 0.8 took half the sweeps of 0.5 and fewer than 1.0 on the tests' beds),
+//      and capped at step_cap x its radius (no particle jumps across its neighbours);
 //   4. particles are projected back inside the walls (drum: distance from the axis <=
 //      R - r - 1.5 wall_pad; planes: distance >= r + 1.5 wall_pad) and wrapped along periodic axes.
 // Plain serial loops in a fixed order: the result does not depend on the thread count.
@@ -29,7 +32,7 @@
 
 namespace dem {
 
-constexpr double kRelaxOmega = 0.5;  ///< under-relaxation of the summed pushes per sweep [-]
+constexpr double kRelaxOmega = 0.8;  ///< under-relaxation of the summed pushes per sweep [-]
 
 struct PairOverlap {
   double overlap = 0;   ///< r_i + r_j - d [m] (<= 0: no pair touches; then a, b = -1)

@@ -72,6 +72,8 @@ void runScene(const Scene& scene, const RunOptions& opt) {
                      "(add the combination to CompiledModels in src/dispatch.hpp)");
   }
   const SceneSetup su = setupScene(scene);
+  if (!opt.quiet)
+    for (const std::string& note : su.notes) std::fprintf(stderr, "[dem] %s\n", note.c_str());
   if (opt.backend == Backend::Serial) runSerial(scene, su, opt);
   else runOpenMP(scene, su, opt);
 }

@@ -104,7 +104,7 @@ void checkWallOverlap(const Scene& s, const LammpsData& d, size_t i, double ov, 
                      " is not allowed: it overlaps " + wall + " by " + fmt(ov) + " m = " + fmt(fr) +
                      " x its radius, beyond the limit " + fmt(limit) +
                      " x its radius (the runtime guard's max_overlap_fraction; resting contacts overlap far less). "
-                     "Fix the file, or set initial.relax_overlaps = true to push the particles inside before step 0");
+                     "Fix the file, or set initial.relax_overlaps = true to push the particles back inside the walls before step 0");
   if (fr > m.fraction) m = {ov, fr, long(i), wall};
 }
 

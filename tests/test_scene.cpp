@@ -800,10 +800,12 @@ TEST(SceneData, TumblerFromADataFileStartsFromExactlyThosePositions) {
   EXPECT_EQ(su.init.density, d.density);
   EXPECT_EQ(su.init.species, (std::vector<int>{0, 1, 1}));
   EXPECT_TRUE(su.walls.has_drum);
-  // One atom poking through the drum wall is refused.
+  // One atom poking through the drum wall by more than the guard's overlap limit (0.58 of its
+  // radius > 0.3) is refused (a resting contact below the limit is accepted: test_initial_state.cpp).
   d.x[0] = 0.0295;
   d.x[1] = 0.0;
   const std::string msg = errorOf([&] { dem::setupScene(dem::loadScene(dataSceneDir("tumbler_out", text, d))); });
   EXPECT_NE(msg.find("atom id 1"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("inside the drum"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("overlaps the drum wall"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("beyond the limit 0.3"), std::string::npos) << msg;
 }
