@@ -87,4 +87,20 @@ index_t countContacts(const Particles<typename Exec::memory_space>& p,
   return cnt;
 }
 
+/// Number of listed pairs the model acts on: a non-zero pair force in the last force pass (`f`,
+/// SlotForces::f, the force on the slot's first particle). Unlike countContacts, an adhesive neck
+/// or a liquid bridge at a gap counts, and a contact unloaded to zero force at a positive overlap
+/// (plastic memory) does not.
+template <class Exec, class ForceView>
+index_t countActingSlots(const ForceView& f, index_t n_slots) {
+  index_t cnt = 0;
+  Kokkos::parallel_reduce(
+      "dem::Diagnostics::countActingSlots", Kokkos::RangePolicy<Exec>(0, n_slots),
+      KOKKOS_LAMBDA(const index_t s, index_t& acc) {
+        if (f(s, 0) != real(0) || f(s, 1) != real(0) || f(s, 2) != real(0)) ++acc;
+      },
+      cnt);
+  return cnt;
+}
+
 }  // namespace dem

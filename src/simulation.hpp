@@ -287,6 +287,9 @@ class Simulation {
 
   /// Number of listed pairs in actual contact (overlap > 0).
   index_t contactCount() const { return countContacts<Exec>(p_, cl_, dom_); }
+  /// Number of listed pairs the model acts on (non-zero pair force in the last force pass): also
+  /// adhesive necks and liquid bridges at a gap, not a plastic contact unloaded to zero force.
+  index_t interactingCount() const { return countActingSlots<Exec>(slot_forces_.f, cl_.n_slots); }
 
  private:
   void advanceWalls() {
