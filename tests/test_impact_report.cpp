@@ -37,20 +37,22 @@ TEST(ImpactReport, RecordEndsOnlyWithoutForceAndBeyondTheRange) {
   EXPECT_FALSE(r.started());
   r.add({2.0, 1e-9, 5.0, true});     // contact
   r.add({3.0, -0.5e-9, -2.0, true}); // surfaces apart, neck still pulling
+  r.add({3.5, -1.2e-9, -1.0, true}); // deepest point with a force
   r.add({4.0, -1.5e-9, 0.0, false}); // neck broken, but still inside the range: not over
   EXPECT_FALSE(r.ended());
+  EXPECT_EQ(r.quietSince(), 4.0);
   EXPECT_TRUE(r.attached());
   r.add({5.0, -2.5e-9, 0.0, false}); // no force and beyond the range: over
   EXPECT_TRUE(r.ended());
   EXPECT_FALSE(r.attached());
   r.add({6.0, 1e-9, 9.0, true});     // after the end nothing changes
-  EXPECT_EQ(r.endTime(), 5.0);
-  EXPECT_EQ(r.attachedTime(99.0), 3.0);     // first touch (t = 2) to the end (t = 5)
+  EXPECT_EQ(r.endTime(), 4.0);              // the neck broke at t = 4 (decided at t = 5)
+  EXPECT_EQ(r.attachedTime(99.0), 2.0);     // first touch (t = 2) to the end (t = 4)
   EXPECT_EQ(r.surfaceContactTime(), 1.0);   // first touch to first gap
   EXPECT_EQ(r.maxForce(), 5.0);
   EXPECT_EQ(r.minForce(), -2.0);
-  EXPECT_EQ(r.minOverlap(), -1.5e-9);
-  EXPECT_EQ(r.curve(), (std::vector<double>{1e-9, 5.0, -0.5e-9, -2.0, -1.5e-9, 0.0}));
+  EXPECT_EQ(r.minOverlap(), -1.2e-9);  // where the pair last acted, not where the record ended
+  EXPECT_EQ(r.curve(), (std::vector<double>{1e-9, 5.0, -0.5e-9, -2.0, -1.2e-9, -1.0}));
 
   dem::ImpactRecord dry(0.0);  // a dry law: over at the first gap without force
   dry.add({1.0, 1e-9, 3.0, true});
@@ -229,6 +231,72 @@ TEST(ImpactReport, ElasticJkrIsCapturedBelowTheStickingVelocityAndFollowsTheoryA
     EXPECT_EQ(cmin, j["min_overlap"].get<double>());
     EXPECT_EQ(fmin, j["min_normal_force"].get<double>());
     EXPECT_TRUE(fs::exists(out + "/force_overlap.png"));
+  }
+}
+
+// scenes/impact_adhesive_capture.toml (0.6 m/s, sigma_y 35.3 MPa, damping 0.05) is captured; the
+// same impact made elastic and undamped rebounds, since 0.6 m/s is above the elastic V_s: it is
+// yield and damping that capture the scene's particle. Near V_s, e = sqrt(1 - (V_s/V)^2) magnifies
+// the O(dt) error of the loss W by (V_s/V)^2 / (2 e^2) ~ 4, hence dt_fraction 0.01 and 5 %.
+TEST(ImpactReport, CaptureSceneIsCapturedByYieldAndDampingNotByElasticAdhesion) {
+  const std::string scene = std::string(DEM_SOURCE_DIR) + "/scenes/impact_adhesive_capture.toml";
+  const std::string out = tmpDir("capture_scene"), el = tmpDir("capture_scene_elastic");
+  Result r = runDem("run " + scene + " --quiet --out " + out);
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const auto j = summary(out);
+  EXPECT_TRUE(j["captured"].get<bool>());
+  EXPECT_FALSE(j["separated"].get<bool>());
+  EXPECT_EQ(j["restitution_normal"].get<double>(), 0.0);
+  EXPECT_GE(j["attached_time"].get<double>(), 0.99 * j["simulated_time"].get<double>());
+  EXPECT_LT(j["min_normal_force"].get<double>(), 0.0);  // the adhesive (tensile) part is in the record
+  r = runDem("run " + scene + " --quiet --out " + el +
+             " --set species.0.yield_stress=1e15 --set adhesion.damping=0 --set run.dt_fraction=0.01");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const auto k = summary(el);
+  const double Vs = double(dem::jkrStickingVelocity(dem::real(mass()), dem::real(kR), dem::real(starWall()), dem::real(kGamma)));
+  ASSERT_GT(0.6, Vs);
+  EXPECT_TRUE(k["separated"].get<bool>());
+  EXPECT_FALSE(k["captured"].get<bool>());
+  const double e_th = double(dem::jkrElasticRestitution(dem::real(0.6 / Vs)));
+  EXPECT_NEAR(k["restitution_normal"].get<double>(), e_th, 0.05 * e_th);
+}
+
+// Simulation::interactingCount() (pairs the model acts on) against contactCount() (pairs that
+// overlap): two JKR spheres pulled apart from first touch at half the pair's sticking velocity
+// stay joined by a neck at a gap; at three times it the neck breaks and nothing acts.
+TEST(ImpactReport, InteractingCountSeesTheNeckAtAGapAndContactCountDoesNot) {
+  using Exec = Kokkos::DefaultExecutionSpace;
+  using TNY = dem::Model<dem::ThorntonNingNormal, dem::ThorntonYinTangential>;
+  const dem::Scene sc = dem::parseScene(kJkrScene, "jkr.toml");
+  const dem::SceneSetup su = dem::setupScene(sc);
+  const double m = mass(), Es = 1.0 / (2 * (1 - kNu * kNu) / kE);
+  const double Vs = double(dem::jkrStickingVelocity(dem::real(m / 2), dem::real(kR / 2), dem::real(Es), dem::real(kGamma)));
+  for (const double x : {0.5, 3.0}) {
+    SCOPED_TRACE("pulled apart at " + std::to_string(x) + " V_s");
+    dem::InitialState st;
+    const double v = x * Vs;
+    st.x = {0, 0, 0, 2 * kR * (1 - 1e-6), 0, 0};  // first touch: the neck snaps in
+    st.v = {-0.5 * v, 0, 0, 0.5 * v, 0, 0};
+    st.w = std::vector<double>(6, 0.0);
+    st.radius = {kR, kR};
+    st.density = {kRho, kRho};
+    st.species = {0, 0};
+    dem::Simulation<Exec, TNY> sim(st, su.domain, dem::WallSet{}, su.materials, 1, su.params, dem::buildModel<TNY>(sc));
+    ASSERT_EQ(sim.contactCount(), 1);
+    ASSERT_EQ(sim.interactingCount(), 1);
+    long neck_at_gap = 0, broken = -1;
+    for (long k = 0; k < 1200 && broken < 0; ++k) {  // ~3 Hertz contact times
+      sim.step();
+      if (sim.contactCount() == 0 && sim.interactingCount() == 1) ++neck_at_gap;
+      if (sim.interactingCount() == 0) broken = k;
+      EXPECT_LE(sim.interactingCount(), 1);
+    }
+    EXPECT_GT(neck_at_gap, 0) << "the neck must act at a gap, where contactCount() sees nothing";
+    if (x < 1) {
+      EXPECT_EQ(broken, -1) << "broke below the sticking velocity";
+    } else {
+      EXPECT_GT(broken, 0) << "did not break at 3 V_s";
+    }
   }
 }
 

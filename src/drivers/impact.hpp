@@ -8,10 +8,11 @@
 // tangential) that is not exactly zero, or a surface gap S = -overlap below the model's
 // interaction range (Model::range: 0 for dry laws, the JKR separation bound of thornton_ning,
 // a capillary bridge's rupture distance S_c, the van der Waals / lubrication / Coulomb cut-off).
-// The interaction starts at the first step with a force or an overlap and ends at the first
-// later step with no force AND S >= range: an adhesive neck stretched to negative overlap, or a
-// liquid bridge until it ruptures, keeps the impact going; geometric separation alone does not
-// end it. The rebound velocities are read at that step (nothing acts on the pair any more).
+// The interaction starts at the first step with a force or an overlap; it is over once a step
+// has no force AND S >= range, and it ended at the first step of that force-free stretch: an
+// adhesive neck stretched to negative overlap, or a liquid bridge until it ruptures, keeps the
+// impact going; geometric separation alone does not end it. The rebound velocities are those of
+// that first force-free step (nothing has acted on the pair since).
 //
 // run.duration is a minimum: a pair still interacting at run.duration runs on, up to
 // kImpactDurationCap x run.duration in all; a projectile still attached then is *captured*
@@ -59,12 +60,17 @@ class ImpactRecord {
     if (!started_) return;
     if (touching && t_touch_ < 0) t_touch_ = s.time;
     if (!touching && t_touch_ >= 0 && t_surface_sep_ < 0) t_surface_sep_ = s.time;
+    if (s.acting || touching) {
+      t_quiet_ = -1;
+    } else if (t_quiet_ < 0) {
+      t_quiet_ = s.time;  // the first step with nothing acting (the end, if it lasts)
+    }
     if (!s.acting && -s.overlap >= range_) {  // no force, beyond the law's reach: over
       ended_ = true;
-      t_end_ = s.time;
+      t_end_ = t_quiet_;
       return;
     }
-    if (!s.acting && !touching) return;  // a broken neck still inside the range: no point to draw
+    if (t_quiet_ >= 0) return;  // a broken neck still inside the range: no point to draw
     curve_.push_back(s.overlap);
     curve_.push_back(s.Fn);
     max_overlap_ = std::max(max_overlap_, s.overlap);
@@ -79,7 +85,11 @@ class ImpactRecord {
   bool ended() const { return ended_; }
   /// Still interacting at `now` (the end of the run): captured.
   bool attached() const { return started_ && !ended_; }
+  /// When the interaction ended: the first step of the stretch with no force and no overlap that
+  /// lasted until the gap passed the range (an adhesive range bounds the gap generously) [s].
   double endTime() const { return t_end_; }
+  /// The first step of the current stretch with nothing acting; -1 while the pair acts.
+  double quietSince() const { return t_quiet_; }
   /// From first touch to the end of the interaction, or to `now` while still attached [s].
   double attachedTime(double now) const {
     if (!touched()) return 0.0;
@@ -97,7 +107,7 @@ class ImpactRecord {
  private:
   double range_;
   bool started_ = false, ended_ = false;
-  double t_touch_ = -1, t_surface_sep_ = -1, t_end_ = -1;
+  double t_touch_ = -1, t_surface_sep_ = -1, t_end_ = -1, t_quiet_ = -1;
   std::vector<double> curve_;
   double max_overlap_ = 0, min_overlap_ = 0, max_force_ = 0, min_force_ = 0;
 };
@@ -160,6 +170,7 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
   const long total = long(std::ceil(su.end_time / sim.dt()));
   const long cap = std::max(total, long(std::ceil(kImpactDurationCap * su.end_time / sim.dt())));
   Progress prog(total, opt.progress_seconds, opt.quiet);
+  Kin rebound = before;  // the state at the first step with nothing acting (quietSince)
   long s = 0;
   for (; s < cap; ++s) {
     if (s >= total && !rec.attached()) break;  // past run.duration only while still interacting
@@ -171,13 +182,15 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
     const Vec3 fc = Vec3{hs.f(a, 0), hs.f(a, 1), hs.f(a, 2)} - real(hs.mass(a)) * g;
     const bool acting = fc.x != real(0) || fc.y != real(0) || fc.z != real(0);
     rec.add({sim.time(), k.overlap, -double(dot(fc, k.n)), acting});
+    if (rec.quietSince() == sim.time()) rebound = k;
     prog.update(s + 1, sim.time());
     if (stopRequested())  // impact runs last seconds: no checkpoint, just a clean stop
       throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s + 1) +
                         "; impact runs are not checkpointed (they last seconds): run the scene again");
-    if (rec.ended()) break;  // the rebound is read now: nothing acts on the pair any more
+    if (rec.ended()) break;
   }
-  const Kin after = kin();
+  // The rebound is the state when the pair stopped acting (nothing has acted on it since).
+  const Kin after = rec.ended() ? rebound : kin();
   const bool separated = rec.ended(), captured = rec.attached();
   const bool extended = sim.stepCount() > total;
   if (!opt.quiet && !rec.started())
