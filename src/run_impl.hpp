@@ -329,11 +329,11 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     const double span = rev.empty() ? 0.0 : rev.back() - rev.front();
     if (span > 0) {
       auto stat = [&](const std::vector<double>& v) {
-        const WindowStats w = windowStats(rev, v, 0.5 * span, 4);
-        return nlohmann::json{{"mean", w.mean}, {"standard_error", w.sem}, {"first_block", w.first_block},
-                              {"last_block", w.last_block}, {"samples", w.samples}, {"stationary", w.stationary}};
+        const WindowStats w = windowStats(rev, v, 0.5 * span, 8);
+        return nlohmann::json{{"mean", w.mean}, {"standard_error", w.sem}, {"drift", w.drift},
+                              {"drift_standard_error", w.drift_se}, {"samples", w.samples}, {"stationary", w.stationary}};
       };
-      j["asymptotic"] = {{"window_revolutions", {rev.back() - 0.5 * span, rev.back()}}, {"blocks", 4},
+      j["asymptotic"] = {{"window_revolutions", {rev.back() - 0.5 * span, rev.back()}}, {"blocks", 8},
                          {"intensity_of_segregation", stat(is)}, {"intensity_of_segregation_li", stat(isli)}};
     }
   }

@@ -15,12 +15,12 @@ checkpoint into <case>/resume_<k>/. Run it again with the same arguments to cont
 
 Statistics (the same as src/analysis/stationary.hpp, so the per-run summary.json agrees): IS is
 eq. 6.11 verbatim (`is_li`: the standard deviation of the cell concentrations, not normalised, as
-tables 2-3 report it). The asymptotic IS is the block average over the last half of the run (4 blocks
-of >= 1 revolution in the full study), with the standard error of the block means; stationary when
-the first and last blocks differ by less than 2 sqrt(2) block standard deviations. change % is
+tables 2-3 report it). The asymptotic IS is the block average over the last half of the run (8 blocks
+of 1/2 revolution in the full study), with the standard error of the block means; stationary when the
+drift of a line through the block means is within twice its standard error. change % is
 eq. 6.12, (IS_dry - IS_wet)/IS_dry x 100, its uncertainty propagated from both standard errors.
 
---quick: 0.04 revolutions per case with dense sampling: a smoke test of the whole pipeline (CI).
+--quick: 0.02 revolutions per case with dense sampling: a smoke test of the whole pipeline (CI).
 """
 import argparse
 import concurrent.futures as cf
@@ -28,6 +28,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -103,8 +104,8 @@ def read_series(runs, case):
     return rev, isl
 
 
-def window_stats(t, v, window, blocks=4):
-    """Block-averaged mean of the last `window` of t (src/analysis/stationary.hpp)."""
+def window_stats(t, v, window, blocks=8):
+    """Block-averaged mean of the last `window` of t, and the drift test (src/analysis/stationary.hpp)."""
     t0 = t[-1] - window
     sums, cnt = [0.0] * blocks, [0] * blocks
     for x, y in zip(t, v):
@@ -118,8 +119,13 @@ def window_stats(t, v, window, blocks=4):
     m = [s / c for s, c in zip(sums, cnt)]
     mean = sum(m) / blocks
     sd = math.sqrt(sum((x - mean) ** 2 for x in m) / (blocks - 1))
-    return {"mean": mean, "sem": sd / math.sqrt(blocks), "first": m[0], "last": m[-1], "block_sd": sd,
-            "stationary": abs(m[-1] - m[0]) <= 2 * math.sqrt(2) * sd, "window": [t0, t[-1]], "samples": sum(cnt)}
+    cb = 0.5 * (blocks - 1)
+    sxx = sum((k - cb) ** 2 for k in range(blocks))
+    slope = sum((k - cb) * (m[k] - mean) for k in range(blocks)) / sxx
+    rss = sum((m[k] - mean - slope * (k - cb)) ** 2 for k in range(blocks))
+    drift, drift_se = slope * blocks, math.sqrt(rss / (blocks - 2)) / math.sqrt(sxx) * blocks
+    return {"mean": mean, "sem": sd / math.sqrt(blocks), "drift": drift, "drift_se": drift_se,
+            "stationary": abs(drift) <= 2 * drift_se, "window": [t0, t[-1]], "samples": sum(cnt)}
 
 
 def phase_of(dem, case):
@@ -142,12 +148,15 @@ def main():
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--revolutions", type=float, default=None, help="per case (default 8; quick 0.04)")
     ap.add_argument("--only", default="", help="comma-separated cases (default: all)")
+    ap.add_argument("--fresh", action="store_true", help="delete the runs directory first (no resuming)")
     a = ap.parse_args()
-    revs = a.revolutions or (0.04 if a.quick else 8.0)
+    revs = a.revolutions or (0.02 if a.quick else 8.0)
     runs = a.runs or os.path.join(ROOT, "runs", "science", "tumbler_quick" if a.quick else "tumbler")
     out = a.out or (os.path.join(runs, "results") if a.quick else os.path.join(ROOT, "docs", "science", "tumbler"))
     fig = a.figure or os.path.join(os.path.dirname(a.dem), "dem_figure")
     cases = [c for c in CASES if not a.only or c in a.only.split(",")]
+    if a.fresh and os.path.isdir(runs):
+        shutil.rmtree(runs)
     os.makedirs(runs, exist_ok=True)
     os.makedirs(out, exist_ok=True)
     t_start = time.time()
@@ -248,7 +257,13 @@ def main():
         print("tumbler_study: no dem_figure at %s: tables only" % fig, file=sys.stderr)
     print(open(os.path.join(out, "table.md")).read())
     print("# study wall time (this invocation): %.0f s; results in %s" % (study_wall, out))
-    if failed:
+    # A smoke test must be able to fail: every pair in the table, every figure written.
+    missing = [p for p, *_ in PAIRS if not any(r["pair"].startswith(p + " ") for r in rows)]
+    if os.access(fig, os.X_OK):
+        missing += [f for f in ("is_vs_revolutions.png", "change_vs_R.png", "end_states.png")
+                    if not os.path.exists(os.path.join(out, f))]
+    if failed or (not a.only and missing):
+        print("tumbler_study: FAILED runs: %d, missing: %s" % (len(failed), ", ".join(missing) or "-"), file=sys.stderr)
         sys.exit(1)
 
 

@@ -9,12 +9,12 @@ namespace dem {
 
 WindowStats windowStats(const std::vector<double>& t, const std::vector<double>& v, double window, int blocks) {
   if (t.size() != v.size()) throw std::invalid_argument("windowStats: t and v differ in length");
-  if (blocks < 2) throw std::invalid_argument("windowStats: blocks must be >= 2");
+  if (blocks < 3) throw std::invalid_argument("windowStats: blocks must be >= 3 (a line and its scatter)");
   if (!(window > 0)) throw std::invalid_argument("windowStats: window must be > 0");
   WindowStats w;
   w.blocks = blocks;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  w.mean = w.sem = w.first_block = w.last_block = w.block_sd = nan;  // until every block has samples
+  w.mean = w.sem = w.first_block = w.last_block = w.block_sd = w.drift = w.drift_se = nan;  // until every block has samples
   if (t.empty()) return w;
   w.t_to = t.back();
   w.t_from = w.t_to - window;
@@ -45,7 +45,23 @@ WindowStats windowStats(const std::vector<double>& t, const std::vector<double>&
   w.sem = w.block_sd / std::sqrt(double(blocks));
   w.first_block = m.front();
   w.last_block = m.back();
-  w.stationary = std::abs(w.last_block - w.first_block) <= 2 * std::sqrt(2.0) * w.block_sd;
+  // Trend: least-squares line through the block means at the block centres c_k.
+  double sxx = 0, sxy = 0;
+  const double cbar = 0.5 * (blocks - 1);  // centres in units of a block
+  for (int k = 0; k < blocks; ++k) {
+    sxx += (k - cbar) * (k - cbar);
+    sxy += (k - cbar) * (m[size_t(k)] - mean);
+  }
+  const double slope = sxy / sxx;  // per block
+  double rss = 0;
+  for (int k = 0; k < blocks; ++k) {
+    const double e = m[size_t(k)] - mean - slope * (k - cbar);
+    rss += e * e;
+  }
+  const double resid_sd = blocks > 2 ? std::sqrt(rss / (blocks - 2)) : w.block_sd;
+  w.drift = slope * blocks;  // over the whole window
+  w.drift_se = resid_sd / std::sqrt(sxx) * blocks;
+  w.stationary = std::abs(w.drift) <= 2 * w.drift_se;
   return w;
 }
 
