@@ -100,33 +100,45 @@ TumblerFill fillRandomMixture(const TumblerSpec& t, const std::vector<SpeciesSpe
     const std::size_t j = std::min(i - 1, std::size_t(uniform01(rng) * double(i)));
     std::swap(label[i - 1], label[j]);
   }
-  // Lattice: spacing a in x and y, depth / floor(depth / a) along z; sites a clearance inside the
-  // wall for the largest particle; the lowest n sites (random order within a row) get the labels.
-  const double a = std::cbrt(solids / double(n) / kRandomStartSolidFraction);
-  const int nz = int(std::floor(t.depth / a));
-  if (nz < 1) cannotFit("the depth is below one lattice spacing of the random start");
-  const double az = t.depth / nz, rc = R - clear - r_max - 0.15 * a * std::sqrt(2.0);
-  const int m = int(std::ceil(R / a));
+  // Lattice: face-centred cubic, nearest-neighbour spacing a (cube side c = sqrt2 a, 4 sites per
+  // cube, the cube stretched along z to tile the depth), sites a clearance inside the wall for the
+  // largest particle; the lowest n sites (random order within a layer) get the labels.
+  // The cube side along z is depth / nz (nz = the nearest whole number of cubes, >= 1) and the
+  // sides in x and y are scaled so that the cube volume, hence the solid fraction, is kept.
+  const double a0 = std::cbrt(std::sqrt(2.0) * solids / double(n) / kRandomStartSolidFraction);
+  const double c0 = std::sqrt(2.0) * a0;
+  const int nz = std::max(1, int(std::lround(t.depth / c0)));
+  const double cz = t.depth / nz, c = std::sqrt(c0 * c0 * c0 / cz), a = c / std::sqrt(2.0), az = cz / std::sqrt(2.0);
+  const double rc = R - clear - r_max - kRandomStartJitter * a * std::sqrt(2.0);
+  const int m = int(std::ceil(R / c)) + 1;
   struct Site { int j; double key, x, y, z; };
   std::vector<Site> sites;
+  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
   for (int j = -m; j <= m; ++j)
     for (int i = -m; i <= m; ++i)
-      for (int k = 0; k < nz; ++k) {
-        const double x = i * a, y = j * a;
-        if (x * x + y * y <= rc * rc) sites.push_back({j, uniform01(rng), x, y, (k + 0.5) * az});
-      }
+      for (int k = 0; k < nz; ++k)
+        for (const auto& b : basis) {
+          const double x = (i + b[0]) * c, y = (j + b[1]) * c;
+          if (x * x + y * y <= rc * rc) sites.push_back({2 * j + int(2 * b[1]), uniform01(rng), x, y, (k + b[2] + 0.25) * cz});
+        }
   if (sites.size() < n || double(n) > kRandomStartMaxRegion * double(sites.size()) / (kPi * rc * rc) * (kPi * R * R))
     cannotFit("the random mixed start needs " + std::to_string(n) + " lattice sites at solid fraction " +
               std::to_string(kRandomStartSolidFraction) + ", more than " + std::to_string(kRandomStartMaxRegion) +
               " of the drum cross-section holds");
   std::stable_sort(sites.begin(), sites.end(),
                    [](const Site& p, const Site& q) { return p.j != q.j ? p.j < q.j : p.key < q.key; });
+  // The n lowest sites, then in lattice order (memory locality for the push-apart; the species
+  // were shuffled independently of the sites).
+  sites.resize(n);
+  std::stable_sort(sites.begin(), sites.end(), [](const Site& p, const Site& q) {
+    return p.j != q.j ? p.j < q.j : (p.x != q.x ? p.x < q.x : p.z < q.z);
+  });
   std::vector<double> x(3 * n), radius(n);
   for (std::size_t i = 0; i < n; ++i) {
     radius[i] = species[std::size_t(label[i])].radius;
-    x[3 * i] = sites[i].x + 0.15 * a * (2 * uniform01(rng) - 1);
-    x[3 * i + 1] = sites[i].y + 0.15 * a * (2 * uniform01(rng) - 1);
-    x[3 * i + 2] = sites[i].z + 0.15 * az * (2 * uniform01(rng) - 1);
+    x[3 * i] = sites[i].x + kRandomStartJitter * a * (2 * uniform01(rng) - 1);
+    x[3 * i + 1] = sites[i].y + kRandomStartJitter * a * (2 * uniform01(rng) - 1);
+    x[3 * i + 2] = sites[i].z + kRandomStartJitter * az * (2 * uniform01(rng) - 1);
   }
   Domain dom;
   for (int k = 0; k < 2; ++k) dom.lo[k] = -R - 2 * r_max, dom.hi[k] = R + 2 * r_max;

@@ -32,14 +32,16 @@
 //                          fraction. Particles keep gap/2 from every interior band edge.
 //  initial = "mixed":      a random mixture: the species of the particles are a random
 //                          permutation of the exact counts N_s, laid onto the lowest sites (random
-//                          order within a row) of a simple cubic lattice whose spacing
-//                          a = (mean particle volume / kRandomStartSolidFraction)^(1/3) holds the
-//                          solids at a solid fraction of 0.40, each jittered uniformly by +-0.15 a
-//                          per axis; the lattice is then pushed apart with the dynamics frozen
-//                          (relaxOverlaps, src/relax_overlaps.hpp: at most kRandomStartMaxSweeps
-//                          sweeps; ~60-100 for 1.5e3-1e5 particles of ratio 0.67-1, ~340 for
-//                          ratio 0.25) until every surface gap is >= gap and every particle is
-//                          >= kWallClearance r_min inside the wall. Site and species are drawn
+//                          order within a layer) of a face-centred cubic lattice whose site volume
+//                          holds the mean particle volume at kRandomStartSolidFraction (0.40;
+//                          cube stretched along z to a whole number of cubes over the depth, x and
+//                          y scaled to keep its volume), each jittered uniformly by
+//                          +-kRandomStartJitter (0.15) nearest-neighbour spacings per axis; the
+//                          lattice is then pushed apart with the dynamics frozen (relaxOverlaps,
+//                          src/relax_overlaps.hpp: at most kRandomStartMaxSweeps sweeps; ~20-70
+//                          for 1.5e3-1e5 particles of size ratio 0.67-1, ~450 for ratio 0.25)
+//                          until every surface gap is >= gap and every particle is >=
+//                          kWallClearance r_min inside the wall. Site and species are drawn
 //                          independently and the push-apart never looks at species, so each
 //                          cell's composition is binomial (IS of the start at the random floor).
 //                          The sites needed must lie within kRandomStartMaxRegion (0.9) of the
@@ -61,6 +63,7 @@ constexpr double kWallClearance = 0.02;         ///< minimum gap to the drum wal
 constexpr double kRandomStartSolidFraction = 0.40;  ///< "mixed": solid fraction of the random start [-]
 constexpr double kRandomStartMaxRegion = 0.9;       ///< "mixed": largest start segment / drum area [-]
 constexpr long kRandomStartMaxSweeps = 20000;       ///< "mixed": push-apart sweeps before giving up
+constexpr double kRandomStartJitter = 0.15;         ///< "mixed": lattice jitter / spacing, per axis [-]
 
 struct TumblerFill {
   std::vector<double> x, y, z;   ///< particle centres [m]

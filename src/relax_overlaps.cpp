@@ -118,7 +118,7 @@ double wallDistance(const WallSet& walls, int w, const double* x, double nrm[3])
     for (int k = 0; k < 3; ++k) nrm[k] = double(p.normal[k]), s += (x[k] - p.point[k]) * nrm[k];
     return s;
   }
-  const double dx = x[0] - walls.drum.cx, dy = x[1] - walls.drum.cy, rho = std::hypot(dx, dy);
+  const double dx = x[0] - walls.drum.cx, dy = x[1] - walls.drum.cy, rho = std::sqrt(dx * dx + dy * dy);
   nrm[0] = rho > 0 ? -dx / rho : -1.0, nrm[1] = rho > 0 ? -dy / rho : 0.0, nrm[2] = 0;
   return walls.drum.radius - rho;
 }
@@ -168,11 +168,19 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
   std::vector<double> disp(3 * np), vol(np), xref;
   for (std::size_t i = 0; i < np; ++i) vol[i] = radius[i] * radius[i] * radius[i];
   std::vector<std::size_t> pi, pj;
-  auto minImage = [&](std::size_t i, std::size_t j, double* d) {
-    for (int k = 0; k < 3; ++k) {
-      d[k] = x[3 * j + k] - x[3 * i + k];
-      if (dom.periodic[k]) d[k] -= dom.length(k) * std::nearbyint(d[k] / dom.length(k));
+  // Positions stay wrapped into [lo, hi) along periodic axes, so one image shift suffices.
+  const double L[3] = {dom.length(0), dom.length(1), dom.length(2)};
+  auto shortest = [&](int k, double d) {
+    if (dom.periodic[k]) {
+      if (d > 0.5 * L[k]) d -= L[k];
+      else if (d < -0.5 * L[k]) d += L[k];
     }
+    return d;
+  };
+  for (std::size_t i = 0; i < np; ++i)
+    for (int k = 0; k < 3; ++k) x[3 * i + k] = dom.wrap(k, x[3 * i + k]);
+  auto minImage = [&](std::size_t i, std::size_t j, double* d) {
+    for (int k = 0; k < 3; ++k) d[k] = shortest(k, x[3 * j + k] - x[3 * i + k]);
   };
   auto build = [&] {
     Grid g;
@@ -186,14 +194,17 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
   };
   build();
   double nrm[3];
+  // Active particles: moved in the last sweep or took part in a push. A pair of two inactive ones
+  // was measured apart (>= push distance, or beyond the list) and has not moved since, so it is
+  // skipped; so is the wall check of an inactive particle (it was inside, else projected = moved).
+  std::vector<char> active(np, 1), next(np, 0);
   for (long it = 0;; ++it) {
     // Rebuild when some particle has moved more than skin/2 since the last build.
     double moved2 = 0;
     for (std::size_t i = 0; i < np && it > 0; ++i) {
       double d2 = 0;
       for (int k = 0; k < 3; ++k) {
-        double d = x[3 * i + k] - xref[3 * i + k];
-        if (dom.periodic[k]) d -= dom.length(k) * std::nearbyint(d / dom.length(k));
+        const double d = shortest(k, x[3 * i + k] - xref[3 * i + k]);
         d2 += d * d;
       }
       moved2 = std::max(moved2, d2);
@@ -202,8 +213,10 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
     // Measure (and, unless converged, push) on the current state.
     std::fill(disp.begin(), disp.end(), 0.0);
     double worst = 0;
+    std::fill(next.begin(), next.end(), char(0));
     for (std::size_t q = 0; q < pi.size(); ++q) {
       const std::size_t i = pi[q], j = pj[q];
+      if (!active[i] && !active[j]) continue;
       double d[3];
       minImage(i, j, d);
       const double push_to = radius[i] + radius[j] + 2 * spec.pad + 0.5 * spec.target * std::min(radius[i], radius[j]);
@@ -212,6 +225,7 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
       const double dist = std::sqrt(d2);
       worst = std::max(worst, (radius[i] + radius[j] + spec.pad - dist) / std::min(radius[i], radius[j]));
       const double u[3] = {dist > 0 ? d[0] / dist : 1.0, dist > 0 ? d[1] / dist : 0.0, dist > 0 ? d[2] / dist : 0.0};
+      next[i] = next[j] = 1;
       const double delta = push_to - dist, wi = vol[j] / (vol[i] + vol[j]), wj = 1 - wi;
       for (int k = 0; k < 3; ++k) {
         disp[3 * i + k] -= delta * wi * u[k];
@@ -219,7 +233,7 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
       }
     }
     for (std::size_t i = 0; i < np; ++i)
-      for (int w = 0; w < walls.count(); ++w)
+      for (int w = 0; w < walls.count() && active[i]; ++w)
         worst = std::max(worst, (radius[i] + spec.wall_pad - wallDistance(walls, w, &x[3 * i], nrm)) / radius[i]);
     if (it == 0) res.initial_fraction = worst;
     res.final_fraction = worst;
@@ -230,8 +244,10 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
     if (it >= spec.max_iterations) break;
     res.iterations = it + 1;
     for (std::size_t i = 0; i < np; ++i) {
+      if (!next[i] && !active[i]) continue;  // no push and (inactive) known to be inside the walls
       double* xi = &x[3 * i];
       double* di = &disp[3 * i];
+      const double before[3] = {xi[0], xi[1], xi[2]};
       const double m = kRelaxOmega * std::sqrt(di[0] * di[0] + di[1] * di[1] + di[2] * di[2]);
       const double cap = spec.step_cap * radius[i];
       const double scale = m > cap ? kRelaxOmega * cap / m : kRelaxOmega;
@@ -242,7 +258,9 @@ RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& rad
           for (int k = 0; k < 3; ++k) xi[k] += (need - s) * nrm[k];
       }
       for (int k = 0; k < 3; ++k) xi[k] = dom.wrap(k, xi[k]);
+      if (xi[0] != before[0] || xi[1] != before[1] || xi[2] != before[2]) next[i] = 1;
     }
+    active.swap(next);
   }
   for (std::size_t i = 0; i < np; ++i) {
     double d2 = 0;

@@ -252,7 +252,7 @@ void checkInitialOverlaps(const Scene& s, SceneSetup& out) {
     return;
   }
   if (p.fraction > limit)
-    throw SceneError(s.source + ": key 'initial.lammps_data': " + where + ": " + pairText(p) +
+    throw SceneError(s.source + (s.data ? ": key 'initial.lammps_data': " : ": key 'tumbler.initial': ") + where + ": " + pairText(p) +
                      ", beyond the limit " + fmt(limit) +
                      " x the smaller radius (the runtime guard's max_overlap_fraction, which would stop the run "
                      "in its first steps). The initial state overlaps, not the material: set "
