@@ -80,9 +80,10 @@ double intensityOfSegregation(const std::vector<double>& x, const std::vector<do
   return segregationStats(x, y, radius, species, drum_radius, cell_size, min_particles).is;
 }
 
-double dynamicAngleOfRepose(const std::vector<double>& x, const std::vector<double>& y,
-                            const std::vector<double>& radius, double drum_radius) {
-  checkSizes(x.size(), y.size(), radius.size(), "dynamicAngleOfRepose");
+FreeSurface freeSurface(const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& radius, double drum_radius) {
+  checkSizes(x.size(), y.size(), radius.size(), "freeSurface");
+  FreeSurface out;
   const double R = drum_radius;
   double x_lo = 1e300, x_hi = -1e300, d_max = 0;
   for (std::size_t p = 0; p < x.size(); ++p)
@@ -91,7 +92,7 @@ double dynamicAngleOfRepose(const std::vector<double>& x, const std::vector<doub
       x_hi = std::max(x_hi, x[p]);
       d_max = std::max(d_max, 2 * radius[p]);
     }
-  if (!(x_hi > x_lo)) return kNaN;
+  if (!(x_hi > x_lo)) return out;
 
   double a = 0, b = 0;  // surface line y = a + b x
   auto fit = [&](double lo, double hi) {
@@ -121,7 +122,8 @@ double dynamicAngleOfRepose(const std::vector<double>& x, const std::vector<doub
     }
     return true;
   };
-  if (!fit(x_lo, x_hi)) return kNaN;
+  if (!fit(x_lo, x_hi)) return out;
+  double chord_lo = x_lo, chord_hi = x_hi;
   // Chord of the fitted line in the drum: x^2 + (a + b x)^2 = R^2.
   const double qa = 1 + b * b, qb = 2 * a * b, qc = a * a - R * R, disc = qb * qb - 4 * qa * qc;
   if (disc > 0) {
@@ -130,9 +132,22 @@ double dynamicAngleOfRepose(const std::vector<double>& x, const std::vector<doub
     if (hi > lo) {
       const double a0 = a, b0 = b;
       if (!fit(lo, hi)) a = a0, b = b0;
+      chord_lo = c_lo;
+      chord_hi = c_hi;
     }
   }
-  return std::atan(b) * 180.0 / kPi;
+  out.ok = true;
+  out.a = a;
+  out.b = b;
+  out.x_lo = chord_lo;
+  out.x_hi = chord_hi;
+  return out;
+}
+
+double dynamicAngleOfRepose(const std::vector<double>& x, const std::vector<double>& y,
+                            const std::vector<double>& radius, double drum_radius) {
+  const FreeSurface s = freeSurface(x, y, radius, drum_radius);
+  return s.ok ? std::atan(s.b) * 180.0 / kPi : kNaN;
 }
 
 }  // namespace dem

@@ -101,4 +101,14 @@ inline double sphereInertia(double mass, double radius) { return 0.4 * mass * ra
 double dynamicAngleOfRepose(const std::vector<double>& x, const std::vector<double>& y,
                             const std::vector<double>& radius, double drum_radius);
 
+/// The fitted free surface behind dynamicAngleOfRepose: y = a + b x, and the chord [x_lo, x_hi]
+/// where that line meets the drum wall (the particles' x-range when it does not); ok = false
+/// where the angle would be NaN.
+struct FreeSurface {
+  bool ok = false;
+  double a = 0, b = 0, x_lo = 0, x_hi = 0;
+};
+FreeSurface freeSurface(const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& radius, double drum_radius);
+
 }  // namespace dem

@@ -1,9 +1,6 @@
 // The impact scene driver (kind = "impact"): a projectile on a plane wall or on a sphere at rest.
 // Host-only (mirrors, the end-of-impact decision, output); the kernels are the Simulation's.
 //
-// Not a standalone header: src/run_impl.hpp includes it after HostState and Progress, which it
-// uses (they are shared with the tumbler and box drivers).
-//
 // When an impact ends. The pair interacts while the model acts on it: a contact force (normal or
 // tangential) that is not exactly zero, or a surface gap S = -overlap below the model's
 // interaction range (Model::range: 0 for dry laws, the JKR separation bound of thornton_ning,
@@ -25,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/common.hpp"
 #include "model_factory.hpp"
 #include "output/images.hpp"
 #include "output/snapshot_writer.hpp"

@@ -1,0 +1,224 @@
+// What the scene drivers share (host only): the host mirror of the particle state, the stepping
+// timer and loop (resume, guarded step, checkpoint cadence, stop on signals), progress lines and
+// small output helpers. Included by src/drivers/*.hpp.
+#pragma once
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "analysis.hpp"
+#include "analysis/mixing.hpp"
+#include "analysis/phase.hpp"
+#include "analysis/profile.hpp"
+#include "analysis/stationary.hpp"
+#include "output/images.hpp"
+#include "output/series.hpp"
+#include "output/snapshot_writer.hpp"
+#include "run.hpp"
+#include "model_factory.hpp"
+#include "setup_scene.hpp"
+#include "signals.hpp"
+#include "simulation.hpp"
+
+namespace dem {
+
+/// Host copy of the particle state, refreshed on demand (I/O and analysis edge only).
+template <class Sim>
+struct HostState {
+  using P = Particles<typename Sim::mem>;
+  typename Kokkos::View<double* [3], typename Sim::mem>::HostMirror x;
+  typename Kokkos::View<real* [3], typename Sim::mem>::HostMirror v, w, f, t;
+  typename Kokkos::View<real*, typename Sim::mem>::HostMirror radius, mass;
+  typename Kokkos::View<int*, typename Sim::mem>::HostMirror species;
+  typename Kokkos::View<gid_t*, typename Sim::mem>::HostMirror gid;
+
+  explicit HostState(const P& p)
+      : x(Kokkos::create_mirror_view(p.x)), v(Kokkos::create_mirror_view(p.v)),
+        w(Kokkos::create_mirror_view(p.w)), f(Kokkos::create_mirror_view(p.f)),
+        t(Kokkos::create_mirror_view(p.t)), radius(Kokkos::create_mirror_view(p.radius)),
+        mass(Kokkos::create_mirror_view(p.mass)), species(Kokkos::create_mirror_view(p.species)),
+        gid(Kokkos::create_mirror_view(p.gid)) {}
+
+  void pull(const P& p) {
+    Kokkos::fence();
+    Kokkos::deep_copy(x, p.x); Kokkos::deep_copy(v, p.v); Kokkos::deep_copy(w, p.w);
+    Kokkos::deep_copy(f, p.f); Kokkos::deep_copy(t, p.t); Kokkos::deep_copy(radius, p.radius);
+    Kokkos::deep_copy(mass, p.mass); Kokkos::deep_copy(species, p.species); Kokkos::deep_copy(gid, p.gid);
+  }
+  index_t n() const { return index_t(radius.extent(0)); }
+
+  SnapshotData<real> snapshot(double time, long step) const {
+    SnapshotData<real> s;
+    s.time = time;
+    s.step = step;
+    s.n = int(n());
+    s.x = x.data(); s.v = v.data(); s.w = w.data(); s.radius = radius.data();
+    s.species = species.data();
+    s.id = reinterpret_cast<const std::int64_t*>(gid.data());
+    return s;
+  }
+  KineticEnergy kinetic() const {
+    std::vector<real> I(static_cast<size_t>(n()));
+    for (index_t i = 0; i < n(); ++i) I[size_t(i)] = real(sphereInertia(mass(i), radius(i)));
+    return dem::kineticEnergy(size_t(n()), mass.data(), I.data(), v.data(), w.data());
+  }
+  double kineticEnergy() const { return kinetic().total(); }
+
+  /// The state as a LAMMPS data file (`final.data`; see writeFinalData).
+  void writeData(const std::string& path, const SceneSetup& su, int n_species, const std::string& title) const {
+    FinalState st;
+    st.n = int(n());
+    st.x = x.data();
+    st.species = species.data();
+    st.v.assign(v.data(), v.data() + 3 * size_t(n()));
+    st.w.assign(w.data(), w.data() + 3 * size_t(n()));
+    st.radius.assign(radius.data(), radius.data() + size_t(n()));
+    st.gid.resize(size_t(n()));
+    for (index_t i = 0; i < n(); ++i) st.gid[size_t(i)] = (long long)(gid(i));
+    writeFinalData(path, st, su, n_species, title);
+  }
+};
+
+/// Wall time of the stepping itself: sim.step() calls only (in-loop output excluded), fenced.
+class StepTimer {
+ public:
+  template <class Sim>
+  void step(Sim& sim) {
+    const auto a = std::chrono::steady_clock::now();
+    sim.step();
+    Kokkos::fence();
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    ++steps_;
+  }
+  double seconds() const { return seconds_; }
+  long steps() const { return steps_; }
+
+ private:
+  double seconds_ = 0;
+  long steps_ = 0;
+};
+
+/// summary.json "timing": the steps this process ran, the stepping loop's wall time and rates.
+inline nlohmann::json timingJson(const StepTimer& t, index_t n, int threads, const char* backend) {
+  const double ps = double(n) * double(t.steps());
+  return {{"steps", t.steps()},
+          {"loop_seconds", t.seconds()},
+          {"particle_steps_per_second", t.seconds() > 0 ? ps / t.seconds() : 0.0},
+          {"ns_per_particle_step", ps > 0 ? 1e9 * t.seconds() / ps : 0.0},
+          {"threads", threads},
+          {"backend", backend}};
+}
+
+inline std::string finalTitle(const Scene& scene, long step, double time) {
+  char b[96];
+  std::snprintf(b, sizeof b, ", step %ld, t = %.17g s", step, time);
+  return "final state of " + scene.source + b;
+}
+
+/// When to write the periodic checkpoint: every `every` steps (run.checkpoint_interval, simulated
+/// time) and/or once `wall_s` seconds of wall clock have passed since the last one
+/// (run.checkpoint_wall_interval), whichever comes first. Either may be off (0).
+class CheckpointCadence {
+ public:
+  CheckpointCadence(long every, double wall_s) : every_(every), wall_(wall_s), last_(clock::now()) {}
+  bool due(long step) const {
+    if (every_ > 0 && step % every_ == 0) return true;
+    return wall_ > 0 && std::chrono::duration<double>(clock::now() - last_).count() >= wall_;
+  }
+  void written() { last_ = clock::now(); }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  long every_;
+  double wall_;
+  clock::time_point last_;
+};
+
+/// What the long-running drivers (tumbler, box) share around sim.step(): resuming from
+/// --resume, the timed and guarded step (a guard's message is extended with the last good
+/// snapshot), the checkpoint cadence and the checkpoint-and-stop on SIGINT/SIGTERM.
+template <class Sim>
+class SteppingLoop {
+ public:
+  SteppingLoop(Sim& sim, const Scene& scene, const RunOptions& opt, const SnapshotWriter& writer)
+      : sim_(sim), scene_(scene), writer_(writer), path_(opt.out_dir + "/checkpoint.h5"),
+        cadence_(scene.run.checkpoint_interval > 0
+                     ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / sim.dt())))
+                     : 0,
+                 scene.run.checkpoint_wall_interval) {
+    if (opt.resume.empty()) return;
+    sim_.restore(readCheckpoint(opt.resume));
+    if (!opt.quiet)
+      std::fprintf(stderr, "[dem] resumed from %s at step %ld (t = %.6g s)\n", opt.resume.c_str(), sim_.stepCount(),
+                   sim_.time());
+  }
+  /// One step, timed; GuardError gains the last good snapshot (`last_snap_time`, the writer's last).
+  void step(double last_snap_time) {
+    try {
+      timer_.step(sim_);
+    } catch (const GuardError& e) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg, " The last good snapshot (t = %.6g s) is #%d in %s.", last_snap_time,
+                    writer_.count() - 1, writer_.indexPath().c_str());
+      throw GuardError(e.what() + std::string(msg));
+    }
+  }
+  /// After step s: the periodic checkpoint when due, and on a signal a checkpoint and Interrupted.
+  void afterStep(long s) {
+    if (cadence_.due(s)) {
+      checkpoint();
+      cadence_.written();
+    }
+    if (stopRequested()) {
+      checkpoint();
+      throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s) +
+                        "; checkpoint written to " + path_ + "; continue with: dem run --resume " + path_ +
+                        " --out NEWDIR");
+    }
+  }
+  const StepTimer& timer() const { return timer_; }
+
+ private:
+  void checkpoint() {
+    Checkpoint c;
+    sim_.save(c);
+    c.scene_text = scene_.text;
+    writeCheckpoint(path_, c);
+  }
+  Sim& sim_;
+  const Scene& scene_;
+  const SnapshotWriter& writer_;
+  std::string path_;
+  CheckpointCadence cadence_;
+  StepTimer timer_;
+};
+
+/// Progress lines on stderr: steps/s, simulated time, ETA.
+class Progress {
+ public:
+  Progress(long total_steps, double every_s, bool quiet)
+      : total_(total_steps), every_(every_s), quiet_(quiet), t0_(clock::now()), last_(t0_) {}
+  void update(long step, double sim_time, const std::string& extra = "") {
+    const auto now = clock::now();
+    if (quiet_ || std::chrono::duration<double>(now - last_).count() < every_) return;
+    last_ = now;
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    const double rate = step / std::max(el, 1e-9);
+    const double eta = (total_ - step) / std::max(rate, 1e-9);
+    std::fprintf(stderr, "[dem] step %ld/%ld (%.1f%%)  t = %.4g s  %.3g steps/s  ETA %.0f s%s%s\n", step,
+                 total_, 100.0 * step / std::max(total_, 1L), sim_time, rate, eta,
+                 extra.empty() ? "" : "  ", extra.c_str());
+  }
+  double elapsed() const { return std::chrono::duration<double>(clock::now() - t0_).count(); }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  long total_;
+  double every_;
+  bool quiet_;
+  clock::time_point t0_, last_;
+};
+
+}  // namespace dem
