@@ -36,22 +36,23 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENES = os.path.join(ROOT, "scenes", "li2005")
 
-# case -> (scene, extra --set overrides). The "-stiff" pair repeats 6.8a/b with 4x the Young's
-# modulus (yield stress scaled by 4^0.8 to keep Thornton's yield velocity): does the sign of the
-# change depend on the softness we chose?
+# case -> (scene, extra --set overrides, revolutions or None for --revolutions). The "-E4" pair repeats
+# 6.8a/b with 4x the Young's modulus (yield stress scaled by 4^0.8 to keep Thornton's yield velocity)
+# for 2 revolutions (twice the steps per revolution: the full length did not fit the 2-hour budget);
+# the table compares it with the soft pair over the same first 2 revolutions.
 STIFF = ["species.0.youngs_modulus=4.0e7", "species.1.youngs_modulus=4.0e7", "wall.youngs_modulus=4.0e7",
          "species.0.yield_stress=1.18e6", "species.1.yield_stress=1.18e6"]
 CASES = {
-    "6.8a": ("tumbler_6.8a.toml", []),
-    "6.8b": ("tumbler_6.8b.toml", []),
-    "6.8c": ("tumbler_6.8c.toml", []),
-    "6.8d": ("tumbler_6.8d.toml", []),
-    "6.8a-stiff": ("tumbler_6.8a.toml", STIFF),
-    "6.8b-stiff": ("tumbler_6.8b.toml", STIFF),
+    "6.8a": ("tumbler_6.8a.toml", [], None),
+    "6.8b": ("tumbler_6.8b.toml", [], None),
+    "6.8c": ("tumbler_6.8c.toml", [], None),
+    "6.8d": ("tumbler_6.8d.toml", [], None),
+    "6.8a-E4": ("tumbler_6.8a.toml", STIFF, 2.0),
+    "6.8b-E4": ("tumbler_6.8b.toml", STIFF, 2.0),
 }
-# (dry, wet, the source's IS dry, IS wet, change %)
-PAIRS = [("6.8a", "6.8b", 0.39, 0.30, 23.0), ("6.8c", "6.8d", 0.25, 0.33, -29.0),
-         ("6.8a-stiff", "6.8b-stiff", 0.39, 0.30, 23.0)]
+# (dry, wet, the source's IS dry, IS wet, change %, only the first N revolutions or None)
+PAIRS = [("6.8a", "6.8b", 0.39, 0.30, 23.0, None), ("6.8c", "6.8d", 0.25, 0.33, -29.0, None),
+         ("6.8a", "6.8b", 0.39, 0.30, 23.0, 2.0), ("6.8a-E4", "6.8b-E4", 0.39, 0.30, 23.0, 2.0)]
 
 
 def segments(runs, case):
@@ -66,7 +67,9 @@ def segments(runs, case):
 
 
 def run_case(dem, runs, case, revs, quick):
-    scene, sets = CASES[case]
+    scene, sets, own = CASES[case]
+    if own and not quick:
+        revs = own
     segs = segments(runs, case)
     if segs and os.path.exists(os.path.join(segs[-1], "summary.json")):
         return case, "done before", 0.0
@@ -90,14 +93,14 @@ def run_case(dem, runs, case, revs, quick):
     return case, how, time.time() - t0
 
 
-def read_series(runs, case):
-    """revolutions and is_li over all segments (a resumed segment repeats no earlier row)."""
+def read_series(runs, case, upto=None):
+    """revolutions and is_li over all segments (a resumed segment repeats no earlier row), up to `upto`."""
     rev, isl = [], []
     for d in segments(runs, case):
         with open(os.path.join(d, "series.csv")) as f:
             for row in csv.DictReader(f):
                 x = float(row["revolutions"])
-                if rev and x <= rev[-1]:
+                if (rev and x <= rev[-1]) or (upto is not None and x > upto + 1e-9):
                     continue
                 rev.append(x)
                 isl.append(float(row["is_li"]))
@@ -129,7 +132,7 @@ def window_stats(t, v, window, blocks=8):
 
 
 def phase_of(dem, case):
-    scene, sets = CASES[case]
+    scene, sets, _ = CASES[case]
     cmd = [dem, "phase", os.path.join(SCENES, scene), "--json"]
     for s in sets:
         cmd += ["--set", s]
@@ -194,15 +197,24 @@ def main():
                      "wall_seconds_last_segment": walls[-1], "segments": len(segs)}
 
     rows = []
-    for dry, wet, src_dry, src_wet, src_change in PAIRS:
+    for dry, wet, src_dry, src_wet, src_change, upto in PAIRS:
         if dry not in stats or wet not in stats or not stats[dry] or not stats[wet]:
             continue
+        if upto is not None and not a.quick:  # the same first `upto` revolutions of both runs
+            d_ = window_stats(*read_series(runs, dry, upto), 0.5 * upto)
+            w_ = window_stats(*read_series(runs, wet, upto), 0.5 * upto)
+            if not d_ or not w_:
+                continue
+            pair_stats = (d_, w_)
+        else:
+            pair_stats = (stats[dry], stats[wet])
         r1, r2, ph = phase_of(a.dem, wet)
-        d, w = stats[dry], stats[wet]
+        d, w = pair_stats
         ch = (d["mean"] - w["mean"]) / d["mean"] * 100
         err = 100 * math.hypot(w["mean"] / d["mean"] ** 2 * d["sem"], w["sem"] / d["mean"])
         agrees = (ch > 0) == (ph == "M")
-        rows.append({"pair": "%s -> %s" % (dry, wet), "R1": r1, "R2": r2, "predicted_phase": ph,
+        label = "%s -> %s" % (dry, wet) + ("" if upto is None or a.quick else " (first %g rev)" % upto)
+        rows.append({"pair": label, "R1": r1, "R2": r2, "predicted_phase": ph,
                      "is_dry": d["mean"], "is_dry_sem": d["sem"], "is_wet": w["mean"], "is_wet_sem": w["sem"],
                      "change_percent": ch, "change_sem": err, "significant": abs(ch) > 2 * err,
                      "sign_agrees": agrees, "dry_stationary": d["stationary"], "wet_stationary": w["stationary"],
@@ -244,15 +256,18 @@ def main():
                             "--xlabel", "R1, R2 (static, eq. 6.4-6.5)", "--ylabel", "change % (eq. 6.12)",
                             "R1=%s:R1:change_percent" % cv, "R2=%s:R2:change_percent" % cv], check=True)
         tiles = []
+        shown = set()
         for dry, wet, *_ in PAIRS:
             for c in (dry, wet):
-                if stats.get(c):
+                if stats.get(c) and c not in shown:
+                    shown.add(c)
                     segs = segments(runs, c)
-                    tiles.append("%s %s, IS %.3f=%s" % (c, "dry" if c == dry else "wet", stats[c]["mean"],
+                    tiles.append("%s %s, %.1f rev, IS %.3f=%s" % (c, "dry" if c == dry else "wet", stats[c]["window"][1],
+                                                                  stats[c]["mean"],
                                                         os.path.join(segs[-1], "drum.png")))
         if tiles:
             subprocess.run([fig, "montage", os.path.join(out, "end_states.png"), "--columns", "2", "--title",
-                            "End states (as fig. 21): dry | wet, %g revolutions" % revs] + tiles, check=True)
+                            "End states (as fig. 21): dry | wet; IS = eq. 6.11 over the last half"] + tiles, check=True)
     else:
         print("tumbler_study: no dem_figure at %s: tables only" % fig, file=sys.stderr)
     print(open(os.path.join(out, "table.md")).read())
