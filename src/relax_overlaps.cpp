@@ -140,17 +140,6 @@ PairOverlap largestPairOverlap(const std::vector<double>& x, const std::vector<d
   return best;
 }
 
-WallOverlap largestWallOverlap(const std::vector<double>& x, const std::vector<double>& radius, const WallSet& walls) {
-  WallOverlap best;
-  double nrm[3];
-  for (std::size_t i = 0; i < radius.size(); ++i)
-    for (int w = 0; w < walls.count(); ++w) {
-      const double ov = radius[i] - wallDistance(walls, w, &x[3 * i], nrm);
-      if (ov > 0 && ov / radius[i] > best.fraction) best = {ov, ov / radius[i], long(i), w};
-    }
-  return best;
-}
-
 RelaxResult relaxOverlaps(std::vector<double>& x, const std::vector<double>& radius, const Domain& dom,
                           const WallSet& walls, const RelaxSpec& spec) {
   RelaxResult res;

@@ -2,14 +2,16 @@
 //
 // largestPairOverlap: the deepest particle-particle overlap (r_i + r_j - |x_j - x_i|, minimum
 // image along periodic axes) as a fraction of the smaller radius of the pair, with the pair.
-// largestWallOverlap: the deepest particle-wall overlap (drum or plane) as a fraction of the
-// particle's radius. Both use a cell grid of side >= the largest diameter: O(N).
+// It uses a cell grid of side >= the largest diameter: O(N). (Wall overlaps of a data file are
+// checked per atom in src/setup_scene.cpp.)
 //
 // relaxOverlaps: deterministic iterative push-apart with the dynamics frozen (velocities and
 // angular velocities are not touched; no forces, no time step). One sweep:
 //   1. (re)build a Verlet pair list from a cell grid (counting sort, index order per cell) with a
 //      skin of (r_min + r_max)/4, whenever a particle has moved half the skin since the last build;
-//   2. measure every pair: overlap_ij = r_i + r_j + pad - d_ij; when the largest overlap /
+//   2. measure every listed pair (a pair of two particles that neither moved nor pushed in the
+//      last sweep is skipped: it was apart and its distance is unchanged), overlap_ij =
+//      r_i + r_j + pad - d_ij; when the largest overlap /
 //      smaller radius is <= target and every wall overlap (r + wall_pad - distance to the wall) is
 //      <= target x r, stop (converged);
 //   3. every pair with d_ij < s_ij = r_i + r_j + 2 pad + target min(r_i, r_j) / 2 is pushed apart
@@ -39,16 +41,8 @@ struct PairOverlap {
   double fraction = 0;  ///< overlap / min(r_i, r_j) [-]
   long a = -1, b = -1;  ///< particle indices, a < b
 };
-struct WallOverlap {
-  double overlap = 0;   ///< r - distance to the wall [m] (<= 0: none touches; then index = -1)
-  double fraction = 0;  ///< overlap / r [-]
-  long index = -1;      ///< particle index
-  int wall = -1;        ///< WallSet numbering: planes first, then the drum
-};
-
 /// x: n*3 interleaved positions; radius: n.
 PairOverlap largestPairOverlap(const std::vector<double>& x, const std::vector<double>& radius, const Domain& dom);
-WallOverlap largestWallOverlap(const std::vector<double>& x, const std::vector<double>& radius, const WallSet& walls);
 
 struct RelaxSpec {
   double target = 0.01;      ///< stop when every overlap <= target x the smaller radius (walls: x r)
