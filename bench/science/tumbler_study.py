@@ -93,8 +93,8 @@ def run_case(dem, runs, case, revs, quick):
     return case, how, time.time() - t0
 
 
-def read_series(runs, case, upto=None):
-    """revolutions and is_li over all segments (a resumed segment repeats no earlier row), up to `upto`."""
+def read_series(runs, case, upto=None, column="is_li"):
+    """revolutions and `column` over all segments (a resumed segment repeats no earlier row), up to `upto`."""
     rev, isl = [], []
     for d in segments(runs, case):
         with open(os.path.join(d, "series.csv")) as f:
@@ -103,7 +103,7 @@ def read_series(runs, case, upto=None):
                 if (rev and x <= rev[-1]) or (upto is not None and x > upto + 1e-9):
                     continue
                 rev.append(x)
-                isl.append(float(row["is_li"]))
+                isl.append(float(row[column]))
     return rev, isl
 
 
@@ -190,6 +190,14 @@ def main():
             w.writerows(zip(rev, isl))
         span = rev[-1] - rev[0]
         stats[c] = window_stats(rev, isl, 0.5 * span)
+        # The flow regime beside IS: the dynamic angle of repose over the same window; its spread
+        # tells a continuously rolling surface (small) from avalanches or slumping (large).
+        ra, ang = read_series(runs, c, column="angle_of_repose_deg")
+        win = [v for x, v in zip(ra, ang) if x >= ra[-1] - 0.5 * span and math.isfinite(v)]
+        if stats[c] and len(win) > 1:
+            mu = sum(win) / len(win)
+            stats[c]["angle_mean_deg"] = mu
+            stats[c]["angle_sd_deg"] = math.sqrt(sum((v - mu) ** 2 for v in win) / (len(win) - 1))
         walls = [json.load(open(os.path.join(d, "summary.json")))["wall_seconds"]
                  for d in segs if os.path.exists(os.path.join(d, "summary.json"))]
         summ = json.load(open(os.path.join(segs[-1], "summary.json")))
@@ -218,6 +226,10 @@ def main():
                      "is_dry": d["mean"], "is_dry_sem": d["sem"], "is_wet": w["mean"], "is_wet_sem": w["sem"],
                      "change_percent": ch, "change_sem": err, "significant": abs(ch) > 2 * err,
                      "sign_agrees": agrees, "dry_stationary": d["stationary"], "wet_stationary": w["stationary"],
+                     "angle_dry_deg": stats[dry].get("angle_mean_deg", float("nan")),
+                     "angle_dry_sd": stats[dry].get("angle_sd_deg", float("nan")),
+                     "angle_wet_deg": stats[wet].get("angle_mean_deg", float("nan")),
+                     "angle_wet_sd": stats[wet].get("angle_sd_deg", float("nan")),
                      "source_is_dry": src_dry, "source_is_wet": src_wet, "source_change_percent": src_change})
     with open(os.path.join(out, "table.csv"), "w", newline="") as f:
         if rows:
@@ -226,13 +238,15 @@ def main():
             w.writerows(rows)
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write("| pair | R1 | R2 | predicted | IS dry | IS wet | change % (eq. 6.12) | sign as predicted | "
-                "source: IS dry -> wet, change |\n|---|---|---|---|---|---|---|---|---|\n")
+                "angle of repose dry / wet (mean, sd) | source: IS dry -> wet, change |\n"
+                "|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
-            f.write("| %s | %.2f | %.2f | %s | %.3f ± %.3f%s | %.3f ± %.3f%s | %+.1f ± %.1f%s | %s | %.2f -> %.2f, %+.0f %% |\n" % (
+            f.write("| %s | %.2f | %.2f | %s | %.3f ± %.3f%s | %.3f ± %.3f%s | %+.1f ± %.1f%s | %s | %.1f (%.1f) / %.1f (%.1f) deg | %.2f -> %.2f, %+.0f %% |\n" % (
                 r["pair"], r["R1"], r["R2"], r["predicted_phase"], r["is_dry"], r["is_dry_sem"],
                 "" if r["dry_stationary"] else " (not stationary)", r["is_wet"], r["is_wet_sem"],
                 "" if r["wet_stationary"] else " (not stationary)", r["change_percent"], r["change_sem"],
-                "" if r["significant"] else " (within 2 sigma of 0)", "yes" if r["sign_agrees"] else "**no**",
+                "" if r["significant"] else " (within 2 sigma of 0)", ("yes" if r["sign_agrees"] else "**no**") if r["significant"] else "not resolved",
+                r["angle_dry_deg"], r["angle_dry_sd"], r["angle_wet_deg"], r["angle_wet_sd"],
                 r["source_is_dry"], r["source_is_wet"], r["source_change_percent"]))
     json.dump({"study_wall_seconds_this_invocation": study_wall, "revolutions": revs, "workers": a.workers,
                "machine": "%s, %d cores" % (os.uname().nodename, os.cpu_count()), "cases": timing,
