@@ -26,4 +26,7 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_cont
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-2}"
 echo "[asan] ASAN_OPTIONS=$ASAN_OPTIONS UBSAN_OPTIONS=$UBSAN_OPTIONS LSAN_OPTIONS=$LSAN_OPTIONS" >&2
-ctest --preset asan --timeout 1200 "$@"
+# The study smoke test (science.*) only drives the dem binary through a Python script; its code
+# paths are the tumbler driver's, which the suite's own tests cover under the sanitizers, so it is
+# left out here to keep CI's time (it runs in the OpenMP, Serial and float suites).
+ctest --preset asan --timeout 1200 -E '^science\.' "$@"
