@@ -255,15 +255,26 @@ KOKKOS_INLINE_FUNCTION ContactState wallState(const WallContact& wc, real r, rea
   return c;
 }
 
+/// Columns per wall of the wall-load record (gatherForces' `wall_load`): the force of the particle
+/// on the wall (x, y, z) and its torque about the drum axis (z through (drum.cx, drum.cy); 0 for
+/// a plane wall), applied at the contact point x_i + a n.
+constexpr int wall_load_columns = 4;
+
 /// Pass 2: gather slot forces, add wall contacts and gravity, write p.f and p.t.
+/// With `record_walls` (a uniform branch, off on ordinary steps) the wall loads of particle i are
+/// also written to row i of `wall_load` (n x wall_load_columns * walls.count(), wall k at
+/// columns 4k..4k+3): no sums here, the host adds the rows in particle-id order.
 template <class Exec, class Model>
 void gatherForces(const Particles<typename Exec::memory_space>& p,
                   const ContactList<typename Exec::memory_space>& cl,
                   const SlotForces<typename Exec::memory_space>& sf, const WallSet& walls,
                   const MaterialTable<typename Exec::memory_space>& mat, const Model& model,
                   const Vec3 gravity, real dt,
-                  const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist) {
+                  const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
+                  const Kokkos::View<real**, typename Exec::memory_space>& wall_load = {},
+                  const bool record_walls = false) {
   const auto pt = p;
+  const auto wl = wall_load;
   const auto off = cl.offsets, troff = cl.tr_offsets, trs = cl.tr_slots;
   const auto of = sf.f, oti = sf.ti, otj = sf.tj;
   const auto mt = mat;
@@ -295,6 +306,20 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
           if constexpr (Model::has_history) wh(i, k) = hs;
           F += cf.Ft - cf.Fn * c.n;
           T += a * cross(c.n, cf.Ft);
+          if (record_walls) {
+            const Vec3 Fw = cf.Fn * c.n - cf.Ft;  // the particle's force on the wall
+            const int col = wall_load_columns * k;
+            wl(i, col + 0) = Fw.x;
+            wl(i, col + 1) = Fw.y;
+            wl(i, col + 2) = Fw.z;
+            real tz = real(0);
+            if (k >= walls.n_planes) {  // the drum: lever arm from its axis to the contact point
+              const double lx = xi[0] - walls.drum.cx + double(a * c.n.x);
+              const double ly = xi[1] - walls.drum.cy + double(a * c.n.y);
+              tz = real(lx * double(Fw.y) - ly * double(Fw.x));
+            }
+            wl(i, col + 3) = tz;
+          }
         }
         F += m * gravity;
         store3(pt.f, i, F);

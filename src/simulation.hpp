@@ -52,6 +52,12 @@ struct SimulationParams {
   bool guards = true;                 ///< runtime guards on (the default; off only to measure their cost)
 };
 
+/// The particles' load on one wall, summed over every particle (Simulation::wallLoads()).
+struct WallLoad {
+  double force[3] = {0, 0, 0};  ///< force of the particles on the wall [N]
+  double torque_z = 0;          ///< their torque on the wall about the drum axis [N m] (0 for a plane)
+};
+
 /// Copy a host InitialState into freshly allocated Particles (mass and inertia of solid spheres,
 /// gids 0..n-1). Shared by the Simulation and the benchmarks.
 template <class Mem>
@@ -118,14 +124,46 @@ class Simulation {
 
   /// Advance one velocity-Verlet step.
   void step() {
+    const bool rec = record_walls_;
     kickDrift<Exec>(p_, real(prm_.dt));
     if (det_.needsRebuild(p_, dom_)) rebuild(false);
     advanceWalls();
-    computeForces();
+    computeForces(rec);
     kick<Exec>(p_, real(prm_.dt));
     time_ += prm_.dt;
     ++step_;
+    if (rec) loads_step_ = step_;
     checkGuards();
+  }
+
+  /// Record the wall loads in the force pass of the following steps (until called with false);
+  /// a step without it pays one uniform branch per wall contact.
+  void recordWallLoads(bool on) {
+    record_walls_ = on;
+    const size_t cols = size_t(wall_load_columns) * size_t(walls_.count());
+    if (on && (wall_load_.extent(0) != size_t(p_.n) || wall_load_.extent(1) != cols))
+      wall_load_ = View<real**>("dem::Simulation::wall_load", p_.n, cols);
+  }
+  /// True when the last completed step recorded the wall loads.
+  bool wallLoadsRecorded() const { return loads_step_ == step_ && step_ >= 0 && wall_load_.extent(0) > 0; }
+  /// The loads of the last recorded step, one per wall (planes first, then the drum), each summed
+  /// on the host over the particles in ascending particle id: bitwise the same for every backend
+  /// and thread count. Throws std::logic_error when the last step did not record them.
+  std::vector<WallLoad> wallLoads() const {
+    if (!wallLoadsRecorded()) throw std::logic_error("wallLoads(): the last step did not record the wall loads");
+    Kokkos::fence();
+    const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wall_load_);
+    const auto g = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
+    std::vector<index_t> order(size_t(p_.n), -1);  // ids are 0..n-1 (fillParticles)
+    for (index_t i = 0; i < p_.n; ++i) order.at(size_t(g(i))) = i;
+    std::vector<WallLoad> out(size_t(walls_.count()));
+    for (const index_t i : order)
+      for (int k = 0; k < walls_.count(); ++k) {
+        const int c = wall_load_columns * k;
+        for (int d = 0; d < 3; ++d) out[size_t(k)].force[d] += double(h(i, c + d));
+        out[size_t(k)].torque_z += double(h(i, c + 3));
+      }
+    return out;
   }
 
   /// Throws GuardError when the state is non-finite, a particle has escaped, or (every
@@ -269,6 +307,7 @@ class Simulation {
     time_ = c.time;
     step_ = long(c.step);
     rebuilds_ = long(c.rebuilds);
+    loads_step_ = -1;  // the checkpoint's forces were not recorded
     Kokkos::fence();
   }
 
@@ -297,10 +336,11 @@ class Simulation {
       for (int d = 0; d < 3; ++d) walls_.planes[k].point[d] += prm_.dt * walls_.planes[k].velocity[d];
   }
 
-  void computeForces() {
+  void computeForces(bool record_walls = false) {
     slot_forces_.resize(cl_.n_slots);
     pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_);
-    gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt), wall_hist_);
+    gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt), wall_hist_,
+                       wall_load_, record_walls);
   }
 
   /// Host copy of row i of a View (one particle or slot), for messages.
@@ -416,6 +456,9 @@ class Simulation {
   View<History**> wall_hist_, wall_scratch_;
   View<index_t*> inv_;
   SlotForces<mem> slot_forces_;
+  View<real**> wall_load_;      ///< per-particle wall loads of a recorded step (recordWallLoads)
+  bool record_walls_ = false;
+  long loads_step_ = -1;        ///< the step whose force pass recorded wall_load_ (-1: none)
   double time_ = 0;
   long step_ = 0;
   long rebuilds_ = 0;
