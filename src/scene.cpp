@@ -46,7 +46,7 @@ const Keys kVdwKeys = {"min_separation", "cutoff"};
 const Keys kCoulombKeys = {"relative_permittivity", "cutoff"};
 const Keys kAdhesionKeys = {"damping"};
 const Keys kTumblerKeys = {"diameter", "depth", "fill_fraction", "rpm", "revolutions", "initial",
-                           "segregation_cells"};
+                           "segregation_cells", "until_stationary", "max_revolutions"};
 const Keys kImpactKeys = {"target", "speed", "angle_deg", "spin", "species", "target_species"};
 const Keys kBoxKeys = {"periodic", "lo", "hi", "steps"};
 const Keys kInitialKeys = {"lammps_data", "relax_overlaps", "relax_target", "relax_max_iterations"};
@@ -389,6 +389,17 @@ void validateTumbler(Scene& s, const toml::table* t, const Reader& top) {
     tu.initial = modes[std::size_t(r.choice("initial", modes, 0))];
   }
   tu.segregation_cells = static_cast<int>(r.integer("segregation_cells", 0, 100000, 0));
+  tu.until_stationary = r.boolean("until_stationary", false);
+  if (tu.until_stationary) {  // the cap: required, beyond the minimum run
+    if (!r.has("max_revolutions"))
+      r.missing("max_revolutions", "a number > tumbler.revolutions (rev) when tumbler.until_stationary = true");
+    tu.max_revolutions = r.real("max_revolutions", kPositive, "rev");
+    if (!(tu.max_revolutions > tu.revolutions))
+      r.reject("max_revolutions", "must be > tumbler.revolutions = " + shortestDouble(tu.revolutions) +
+                                      " rev (the run goes on past revolutions until stationary, up to this cap)");
+  } else if (r.has("max_revolutions")) {
+    r.reject("max_revolutions", "only used with tumbler.until_stationary = true (set it, or remove max_revolutions)");
+  }
 
   // Centrifuging: above the critical speed omega_c = sqrt(2 g / D) the bed sticks to the wall.
   const auto& g = s.run.gravity;

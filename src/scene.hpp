@@ -98,6 +98,8 @@ struct TumblerSpec {
   /// or "blocks" (single-species lattice blocks of 1-4 large diameters, alternating at random)
   std::string initial = "segregated";
   int segregation_cells = 0; ///< IS grid cells across the diameter (0 = automatic, ~3 large diameters)
+  bool until_stationary = false;  ///< after `revolutions`, go on until IS (Li) is stationary, up to max_revolutions
+  double max_revolutions = 0;     ///< the cap of an until_stationary run [rev] (> revolutions; 0 when off)
 };
 
 struct ImpactSpec {

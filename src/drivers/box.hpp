@@ -76,6 +76,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["neighbour_rebuilds"] = sim.rebuilds();
   j["final_contacts"] = sim.contactCount();
   j["final_listed_pairs"] = sim.contacts().n_slots;
+  j["final_interacting_pairs"] = sim.interactingCount();
   j["kinetic_energy"] = {{"translational", ke.translational}, {"rotational", ke.rotational}};
   j["final_kinetic_energy"] = ke.total();
   j["wall_seconds"] = wall;
