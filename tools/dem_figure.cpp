@@ -3,7 +3,7 @@
 //   dem_figure xy OUT.png --title T --xlabel X --ylabel Y [--scatter] [--hline Y0] LABEL=FILE.csv:XCOL:YCOL ...
 //       one curve (or, with --scatter, one marker series) per LABEL from the named CSV columns;
 //       --hline draws a horizontal reference line (e.g. 0 for a change in %)
-//   dem_figure montage OUT.png --columns N [--title T] CAPTION=IMAGE.png ...
+//   dem_figure montage OUT.png --columns N [--title T] [--tile-width PX] CAPTION=IMAGE.png ...
 //
 // Errors (exit 2) name the argument, the file or the column.
 #include <cstdio>
@@ -64,7 +64,7 @@ int run(int argc, char** argv) {
   const std::string mode = argv[1], out = argv[2];
   std::string title, xl = "x", yl = "y";
   bool scatter = false;
-  int columns = 2;
+  int columns = 2, tile_width = 0;
   double hline = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> items;
   for (int i = 3; i < argc; ++i) {
@@ -79,6 +79,7 @@ int run(int argc, char** argv) {
     else if (a == "--scatter") scatter = true;
     else if (a == "--hline") hline = std::stod(next());
     else if (a == "--columns") columns = std::stoi(next());
+    else if (a == "--tile-width") tile_width = std::stoi(next());
     else items.push_back(a);
   }
   if (items.empty()) throw std::invalid_argument("no series or images given");
@@ -93,7 +94,7 @@ int run(int argc, char** argv) {
     }
     dem::PlotOptions po;
     po.lines = !scatter;
-    po.markers = true;
+    po.markers = scatter;  // curves as lines, a scatter as markers
     dem::plotSeries(out, title, xl, yl, ss, po);
   } else if (mode == "montage") {
     std::vector<dem::MontageTile> tiles;
@@ -102,7 +103,7 @@ int run(int argc, char** argv) {
       if (eq == std::string::npos) throw std::invalid_argument("image '" + it + "': expected CAPTION=IMAGE.png");
       tiles.push_back({it.substr(0, eq), it.substr(eq + 1)});
     }
-    dem::writeMontage(out, tiles, columns, title);
+    dem::writeMontage(out, tiles, columns, title, tile_width);
   } else {
     throw std::invalid_argument("mode '" + mode + "': allowed xy, montage");
   }

@@ -280,7 +280,7 @@ def main():
                                                                   stats[c]["mean"],
                                                         os.path.join(segs[-1], "drum.png")))
         if tiles:
-            subprocess.run([fig, "montage", os.path.join(out, "end_states.png"), "--columns", "2", "--title",
+            subprocess.run([fig, "montage", os.path.join(out, "end_states.png"), "--columns", "2", "--tile-width", "420", "--title",
                             "End states (as fig. 21): dry | wet; IS = eq. 6.11 over the last half"] + tiles, check=True)
     else:
         print("tumbler_study: no dem_figure at %s: tables only" % fig, file=sys.stderr)

@@ -11,7 +11,7 @@
 namespace dem {
 
 void writeMontage(const std::string& path, const std::vector<MontageTile>& tiles, int columns,
-                  const std::string& title) {
+                  const std::string& title, int tile_width) {
   if (tiles.empty() || columns < 1) throw std::invalid_argument("writeMontage: no tiles, or columns < 1");
   std::vector<figure::Surface> img;
   for (const auto& t : tiles) {
@@ -20,7 +20,8 @@ void writeMontage(const std::string& path, const std::vector<MontageTile>& tiles
       throw std::runtime_error("montage: cannot read PNG '" + t.png + "'");
     img.push_back(std::move(s));
   }
-  const int w = cairo_image_surface_get_width(img[0].get()), h = cairo_image_surface_get_height(img[0].get());
+  const int w0 = cairo_image_surface_get_width(img[0].get()), h0 = cairo_image_surface_get_height(img[0].get());
+  const int w = tile_width > 0 ? tile_width : w0, h = tile_width > 0 ? std::max(1, h0 * tile_width / w0) : h0;
   const int cap = 28, head = title.empty() ? 0 : 36;
   const int rows = (int(tiles.size()) + columns - 1) / columns;
   const int cols = std::min(columns, int(tiles.size()));

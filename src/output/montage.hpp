@@ -11,9 +11,10 @@ struct MontageTile {
   std::string png;  ///< path of an existing PNG
 };
 
-/// Tiles are scaled to the size of the first one and laid out row by row, `columns` per row, under
-/// an optional title. Throws std::runtime_error naming a PNG that cannot be read, or the output.
+/// Tiles are scaled to the size of the first one (or to `tile_width` pixels wide, keeping its aspect,
+/// when > 0) and laid out row by row, `columns` per row, under an optional title. Throws
+/// std::runtime_error naming a PNG that cannot be read, or the output.
 void writeMontage(const std::string& path, const std::vector<MontageTile>& tiles, int columns,
-                  const std::string& title = "");
+                  const std::string& title = "", int tile_width = 0);
 
 }  // namespace dem
