@@ -6,6 +6,8 @@
 //    e = sqrt(1 - (V_s/V)^2) above it (V_s from the closed form in dem/laws/restitution.hpp);
 //  * a wet (capillary) impact reports the bridge's rupture, not the surfaces' separation.
 #include <gtest/gtest.h>
+
+#include "test_util.hpp"
 #include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -70,10 +72,7 @@ TEST(ImpactReport, RecordEndsOnlyWithoutForceAndBeyondTheRange) {
 // ---------------------------------------------------------------------------------------------
 // End to end through the binary.
 
-struct Result {
-  int rc;
-  std::string output;
-};
+using Result = dem::test::CmdResult;
 
 std::string tmpDir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("dem_impact_" + std::to_string(::getpid())) / name;
@@ -82,16 +81,7 @@ std::string tmpDir(const std::string& name) {
   return p.string();
 }
 
-Result runDem(const std::string& args) {
-  const std::string log = tmpDir("log.txt");
-  const std::string cmd = std::string("OMP_PROC_BIND=false OMP_WAIT_POLICY=passive ") + DEM_BINARY +
-                          " " + args + " --threads 1 > " + log + " 2>&1";
-  const int st = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WEXITSTATUS(st), ss.str()};
-}
+Result runDem(const std::string& args) { return dem::test::runDem(args + " --threads 1", tmpDir("log.txt")); }
 
 nlohmann::json summary(const std::string& dir) {
   std::ifstream in(dir + "/summary.json");

@@ -2,6 +2,8 @@
 // opt-in relaxation initial.relax_overlaps, wall contacts of a settled state accepted up to the
 // guard's overlap limit, and a "mixed" tumbler start that is a random mixture.
 #include <gtest/gtest.h>
+
+#include "test_util.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,19 +29,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const dem::SceneError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-SceneError: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "no SceneError thrown";
-  return "";
-}
+using dem::test::errorOf;
 
 fs::path tmpDir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("dem_initial_" + std::to_string(::getpid())) / name;

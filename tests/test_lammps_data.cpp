@@ -4,6 +4,8 @@
 // "<file>:<line>:" and what is allowed.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -23,19 +25,7 @@ namespace {
 
 const std::string kBadData = std::string(DEM_TEST_DATA_DIR) + "/bad_lammps";
 
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const dem::SceneError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-SceneError: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "no SceneError thrown";
-  return "";
-}
+using dem::test::errorOf;
 
 bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;

@@ -2,6 +2,8 @@
 // tables 2, 3 and 5 and its phase boundaries; `dem phase` on scenes; bad input.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sys/wait.h>
@@ -250,40 +252,32 @@ TEST(Phase, DiagramPngIsWritten) {
 }
 
 namespace {
-struct CmdResult {
-  int rc;
-  std::string out;
-};
+using dem::test::CmdResult;
 CmdResult runDem(const std::string& args) {
-  const std::string log =
-      (std::filesystem::temp_directory_path() / ("dem_phase_cli_" + std::to_string(::getpid()) + ".log")).string();
-  const int st = std::system((std::string("OMP_PROC_BIND=false ") + DEM_BINARY + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WEXITSTATUS(st), ss.str()};
+  return dem::test::runDem(
+      args, (std::filesystem::temp_directory_path() / ("dem_phase_cli_" + std::to_string(::getpid()) + ".log")).string());
 }
 }  // namespace
 
 TEST(Phase, CommandLine) {
   // tumbler_wet.toml: beta = 0.8/1.2, lambda = cos 40/cos 20 = 0.815, alpha = 1: static R1 = 0.833, R2 = 0.454, M.
   const CmdResult r = runDem("phase " + kWet);
-  EXPECT_EQ(r.rc, 0) << r.out;
-  EXPECT_NE(r.out.find("R1 = 0.833, R2 = 0.454  -> phase M"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("PREDICTED PHASE: M"), std::string::npos) << r.out;
+  EXPECT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("R1 = 0.833, R2 = 0.454  -> phase M"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("PREDICTED PHASE: M"), std::string::npos) << r.output;
   // --set reaches the analysis: small 10 deg, large 40 deg gives lambda = 1.29 > 2/(1 + beta) = 1.2: E.
   const CmdResult s = runDem("phase " + kWet + " --set species.1.contact_angle_deg=10 --set species.0.contact_angle_deg=40 --json");
-  EXPECT_EQ(s.rc, 0) << s.out;
-  EXPECT_NE(s.out.find("\"predicted_phase\": \"E\""), std::string::npos) << s.out;
+  EXPECT_EQ(s.rc, 0) << s.output;
+  EXPECT_NE(s.output.find("\"predicted_phase\": \"E\""), std::string::npos) << s.output;
   const CmdResult d = runDem("phase " + std::string(DEM_SOURCE_DIR) + "/scenes/tumbler.toml");
   EXPECT_EQ(d.rc, 2);
-  EXPECT_NE(d.out.find("a dry scene has no Bond number"), std::string::npos) << d.out;
+  EXPECT_NE(d.output.find("a dry scene has no Bond number"), std::string::npos) << d.output;
   const CmdResult n = runDem("phase");
   EXPECT_EQ(n.rc, 2);
-  EXPECT_NE(n.out.find("give a SCENE.toml"), std::string::npos) << n.out;
+  EXPECT_NE(n.output.find("give a SCENE.toml"), std::string::npos) << n.output;
   const std::string png = (std::filesystem::temp_directory_path() / "dem_phase_cli.png").string();
   std::filesystem::remove(png);
   const CmdResult g = runDem("phase --diagram " + png + " --kind dynamic");
-  EXPECT_EQ(g.rc, 0) << g.out;
+  EXPECT_EQ(g.rc, 0) << g.output;
   EXPECT_TRUE(std::filesystem::exists(png));
 }

@@ -3,6 +3,8 @@
 // --set overrides apply before validation.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -22,19 +24,7 @@ const std::string kBad = std::string(DEM_TEST_DATA_DIR) + "/bad_scenes";
 constexpr double kPi = 3.14159265358979323846;
 
 /// The SceneError message of `f()`, or a test failure if it does not throw one.
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const SceneError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-SceneError: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "no SceneError thrown";
-  return "";
-}
+using dem::test::errorOf;
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
