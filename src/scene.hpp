@@ -129,7 +129,35 @@ struct InitialSpec {
   int relax_max_iterations = 10000;  ///< refuse the scene when not converged after this many sweeps
 };
 
-enum class SceneKind { Impact, Tumbler, Box };
+/// [shear_cell] (kind = "shear_cell"): a pseudo-2-D slab of the annular shear cell of Li (2005)
+/// sec. 7.3. Frame: x streamwise (periodic, length `length`), y vertical (gravity must be along
+/// -y), z across the gap (plane walls at z = 0 and z = width, or periodic). A fixed rough floor
+/// (beads on the plane y = 0) and a rough lid (beads under a plane) that moves streamwise at a
+/// prescribed speed and is free vertically: a rigid body of mass lid_mass_per_area x L x W under
+/// gravity, the extra pressure and an optional damper (src/scene/shear_cell_setup.hpp).
+struct ShearCellSpec {
+  double length = 0;                 ///< streamwise periodic length L [m]
+  double width = 0;                  ///< gap width W along z [m]
+  std::string side_walls = "planes"; ///< "planes" (frictional walls at z = 0, W: the cylinders) or "periodic"
+  double bed_height = 0;             ///< height of the settled bed to fill (bulk solid fraction 0.58) [m]
+  std::string initial = "layered";   ///< "layered" (larger species at the bottom, as the experiment) or "mixed"
+  double lid_speed = 0;              ///< lid streamwise speed U [m/s] (set directly, or from rps)
+  double rps = 0;                    ///< ring rotation rate [rev/s]; U = 2 pi mean_radius rps
+  double mean_radius = 0;            ///< annulus mean radius for rps [m]
+  double lid_mass_per_area = 0;      ///< lid mass / (L W) [kg/m^2] (Li's 2.0 kg ring: 149 kg/m^2 = 1.46 kPa)
+  double lid_pressure = 0;           ///< extra normal pressure on the lid [Pa]
+  double lid_damping = 0;            ///< damping rate gamma of the lid's vertical motion: F = -gamma M V_y [1/s]
+  double load_ramp = 0;              ///< the lid load (weight + pressure) rises linearly from 0 over this time [s]
+  double settle_time = 0;            ///< time under load before the lid starts moving streamwise [s]
+  double mold_radius = 0;            ///< radius of the floor and lid beads [m] (0 = the largest species radius)
+  double mold_coverage = 0.5;        ///< projected area fraction of floor and lid covered by beads [-]
+  int profile_bins = 0;              ///< height bins of the profiles (0 = one per largest particle diameter)
+  int segregation_cells = 0;         ///< IS cells along x (side view; 0 = automatic, ~3 large diameters)
+  bool until_stationary = false;     ///< after run.duration of shearing, go on until IS is stationary
+  double max_duration = 0;           ///< the cap of an until_stationary run: shearing time [s]
+};
+
+enum class SceneKind { Impact, Tumbler, Box, ShearCell };
 
 struct Scene {
   std::string source;   ///< file the scene came from (for messages)
@@ -144,6 +172,7 @@ struct Scene {
   TumblerSpec tumbler;
   ImpactSpec impact;
   BoxSpec box;
+  ShearCellSpec shear;  ///< [shear_cell]
   InitialSpec initial;
   /// The particles of initial.lammps_data, read and checked while parsing (null without one).
   /// Species radius/density are then the largest radius / mean density of that type's atoms.

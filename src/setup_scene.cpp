@@ -224,7 +224,7 @@ void checkInitialOverlaps(const Scene& s, SceneSetup& out) {
            fmt(st.radius[size_t(p.a)]) + " and " + fmt(st.radius[size_t(p.b)]) + " m) overlap by " + fmt(p.overlap) +
            " m = " + fmt(p.fraction) + " x the smaller radius";
   };
-  const std::string where = s.data ? s.data->source : std::string("the tumbler insertion");
+  const std::string where = s.data ? s.data->source : std::string(s.kind == SceneKind::ShearCell ? "the shear-cell insertion" : "the tumbler insertion");
   PairOverlap p = largestPairOverlap(st.x, st.radius, out.domain);
   if (s.initial.relax_overlaps) {
     RelaxSpec rs;
@@ -265,10 +265,14 @@ void checkInitialOverlaps(const Scene& s, SceneSetup& out) {
 
 SceneSetup setupScene(const Scene& s) {
   SceneSetup out;
-  out.timestep = chooseTimeStep(s);
-  out.materials = materialTable(s);
+  const bool shear = s.kind == SceneKind::ShearCell;
+  const Scene engine_scene = shear ? withMoldSpecies(s) : Scene{};
+  const Scene& es = shear ? engine_scene : s;  // the shear cell runs with its bead species
+  out.timestep = chooseTimeStep(es);
+  out.materials = materialTable(es);
   if (s.kind == SceneKind::Impact) setupImpact(s, out);
   else if (s.kind == SceneKind::Box) setupBox(s, out);
+  else if (shear) setupShearCell(s, out);
   else setupTumbler(s, out);
   if (s.kind != SceneKind::Impact) checkInitialOverlaps(s, out);
   double rmin = 1e300;
@@ -280,6 +284,7 @@ SceneSetup setupScene(const Scene& s) {
   out.params.skin = s.run.skin * 2 * rmin;
   out.params.reorder_every = s.run.reorder_every;
   out.params.gravity = {real(s.run.gravity[0]), real(s.run.gravity[1]), real(s.run.gravity[2])};
+  if (shear) finishShearCell(s, out);
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include "dem/materials.hpp"
 #include "dem/walls.hpp"
 #include "scene.hpp"
+#include "scene/shear_cell_setup.hpp"
 #include "simulation.hpp"
 #include "timestep.hpp"
 
@@ -32,6 +33,7 @@ struct SceneSetup {
   /// What the load found and did, one line each, for the driver to print before step 0: the
   /// largest particle-particle and particle-wall overlaps accepted, the relaxation's figures.
   std::vector<std::string> notes;
+  ShearLayout shear;       ///< shear cell: where the bed, beads and lid are
 };
 
 /// Everything but the Simulation itself; throws SceneError for impossible set-ups: among them an

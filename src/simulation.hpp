@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "checkpoint.hpp"
+#include "dem/bodies.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
 #include "dem/history_store.hpp"
@@ -18,6 +19,7 @@
 #include "dem/model.hpp"
 #include "dem/particles.hpp"
 #include "dem/walls.hpp"
+#include "kernels/bodies.hpp"
 #include "kernels/cell_list.hpp"
 #include "kernels/contact_detection.hpp"
 #include "kernels/forces.hpp"
@@ -41,6 +43,36 @@ struct GuardError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The rigid bodies of a shear cell (include/dem/bodies.hpp): which species are frozen into the
+/// fixed floor and into the lid, the planes that back them, and the lid's equation of motion. The
+/// lid moves streamwise (+x) at `lid_speed` from `shear_start` on and is free along y:
+///   M dV/dt = F_y - r(t) W - gamma M V,   r(t) = min(1, t / load_ramp)  (1 when load_ramp = 0),
+/// F_y the particles' force on the lid (its beads and its plane), W = M g + P A its full load
+/// (weight plus the applied pressure), integrated by velocity Verlet with the particles.
+struct BodyParams {
+  BodyMotion motion;          ///< species roles (no body species: no bodies, nothing is paid)
+  int fixed_plane = -1;       ///< wall index of the plane backing the fixed body (-1: none)
+  int lid_plane = -1;         ///< wall index of the lid's plane (-1: none); it moves with the lid
+  int side_walls[2] = {-1, -1};  ///< walls whose loads are reported too (-1: none)
+  double lid_mass = 0;        ///< M [kg] (> 0 when the lid has particles or a plane)
+  double lid_load = 0;        ///< W: the full downward load on the lid [N]
+  double lid_damping = 0;     ///< gamma [1/s]
+  double load_ramp = 0;       ///< [s]
+  double lid_speed = 0;       ///< U [m/s]
+  double shear_start = 0;     ///< time the lid starts moving streamwise [s]
+  bool any() const { return motion.any(); }
+};
+
+/// The state of the bodies after the last force pass (Simulation::bodyState()).
+struct BodyState {
+  double lid_height = 0;          ///< the lid plane's y [m] (NaN without a lid plane)
+  double lid_vx = 0, lid_vy = 0;  ///< [m/s]
+  double lid_load = 0;            ///< the load r(t) W acting now [N]
+  double force_lid[3] = {0, 0, 0};    ///< force of the particles on the lid [N]
+  double force_fixed[3] = {0, 0, 0};  ///< force of the particles on the fixed body (floor) [N]
+  double force_side[2][3] = {};       ///< force of the particles on each side wall [N]
+};
+
 struct SimulationParams {
   double dt = 0;
   double skin = 0;          ///< absolute skin distance [m]
@@ -50,6 +82,7 @@ struct SimulationParams {
   double escape_fraction = 0.5;       ///< guard: centre this x radius beyond a wall or the box
   int guard_every = 10;               ///< steps between overlap guards (particle guards: every step)
   bool guards = true;                 ///< runtime guards on (the default; off only to measure their cost)
+  BodyParams bodies;                  ///< rigid bodies (shear cell); none by default
 };
 
 /// The particles' load on one wall, summed over every particle (Simulation::wallLoads()).
@@ -118,18 +151,34 @@ class Simulation {
     det_.range = interactionRange(init, n_species);
     wall_hist_ = View<History**>("dem::History::walls", Model::has_history ? n : 0,
                                  Model::has_history ? walls_.count() : 0);
+    has_bodies_ = prm_.bodies.any();
+    if (has_bodies_) allocateWallLoads();
     rebuild(/*force_reorder=*/true);
-    computeForces();
+    computeForces(has_bodies_);
+    if (has_bodies_) updateBodies();
   }
 
   /// Advance one velocity-Verlet step.
   void step() {
-    const bool rec = record_walls_;
-    kickDrift<Exec>(p_, real(prm_.dt));
+    const bool rec = record_walls_ || has_bodies_;
+    if (has_bodies_) {
+      lid_vy_ += 0.5 * prm_.dt * lid_ay_;
+      setLidVelocity(time_);
+      kickDriftBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion);
+    } else {
+      kickDrift<Exec>(p_, real(prm_.dt));
+    }
     if (det_.needsRebuild(p_, dom_)) rebuild(false);
     advanceWalls();
     computeForces(rec);
-    kick<Exec>(p_, real(prm_.dt));
+    if (has_bodies_) {
+      updateBodies(time_ + prm_.dt);
+      lid_vy_ += 0.5 * prm_.dt * lid_ay_;
+      setLidVelocity(time_);
+      kickBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion);
+    } else {
+      kick<Exec>(p_, real(prm_.dt));
+    }
     time_ += prm_.dt;
     ++step_;
     if (rec) loads_step_ = step_;
@@ -140,10 +189,14 @@ class Simulation {
   /// a step without it pays one uniform branch per wall contact.
   void recordWallLoads(bool on) {
     record_walls_ = on;
-    const size_t cols = size_t(wall_load_columns) * size_t(walls_.count());
-    if (on && (wall_load_.extent(0) != size_t(p_.n) || wall_load_.extent(1) != cols))
-      wall_load_ = View<real**>("dem::Simulation::wall_load", p_.n, cols);
+    if (on) allocateWallLoads();
   }
+
+  /// The bodies after the last force pass (forces of that pass, velocities of the last kick).
+  const BodyState& bodyState() const { return body_state_; }
+  /// Change the lid's full load W [N] or its damping rate gamma [1/s] from the next step on.
+  void setLidLoad(double load_newton) { prm_.bodies.lid_load = load_newton; }
+  void setLidDamping(double gamma) { prm_.bodies.lid_damping = gamma; }
   /// True when the last completed step recorded the wall loads.
   bool wallLoadsRecorded() const { return loads_step_ == step_ && step_ >= 0 && wall_load_.extent(0) > 0; }
   /// The loads of the last recorded step, one per wall (planes first, then the drum), each summed
@@ -229,6 +282,7 @@ class Simulation {
       }
       raw("history/walls", wall_hist_);
     }
+    if (has_bodies_) c.f64["bodies/lid"] = packBodies();
     const auto* wb = reinterpret_cast<const std::uint8_t*>(&walls_);
     c.bytes["walls"].assign(wb, wb + sizeof(WallSet));
   }
@@ -304,6 +358,9 @@ class Simulation {
     const auto& wb = need(c.bytes, "walls");
     if (wb.size() != sizeof(WallSet)) throw std::runtime_error("checkpoint walls do not match this build");
     std::memcpy(static_cast<void*>(&walls_), wb.data(), sizeof(WallSet));
+    if (has_bodies_) {
+      unpackBodies(need(c.f64, "bodies/lid"));
+    }
     time_ = c.time;
     step_ = long(c.step);
     rebuilds_ = long(c.rebuilds);
@@ -331,6 +388,68 @@ class Simulation {
   index_t interactingCount() const { return countActingSlots<Exec>(slot_forces_.f, cl_.n_slots); }
 
  private:
+  void allocateWallLoads() {
+    const size_t cols = size_t(wall_load_columns) * size_t(walls_.count());
+    if (wall_load_.extent(0) != size_t(p_.n) || wall_load_.extent(1) != cols)
+      wall_load_ = View<real**>("dem::Simulation::wall_load", p_.n, cols);
+  }
+
+  /// The lid's velocity at time t (streamwise once shearing, vertical from the integration), into
+  /// the motion the kernels read and onto the lid's plane.
+  void setLidVelocity(double t) {
+    BodyParams& b = prm_.bodies;
+    const double vx = t >= b.shear_start ? b.lid_speed : 0.0;
+    b.motion.lid_v[0] = real(vx);
+    b.motion.lid_v[1] = real(lid_vy_);
+    b.motion.lid_v[2] = real(0);
+    if (b.lid_plane >= 0) {
+      PlaneWall& pl = walls_.planes[b.lid_plane];
+      pl.velocity[0] = real(vx);
+      pl.velocity[1] = real(lid_vy_);
+      pl.velocity[2] = real(0);
+    }
+    body_state_.lid_vx = vx;
+    body_state_.lid_vy = lid_vy_;
+  }
+
+  /// The lid's integration state and the last body loads, for checkpoints (bitwise restarts).
+  std::vector<double> packBodies() const {
+    const BodyState& st = body_state_;
+    std::vector<double> v = {lid_vy_, lid_ay_, st.lid_height, st.lid_vx, st.lid_vy, st.lid_load};
+    for (int d = 0; d < 3; ++d) v.insert(v.end(), {st.force_lid[d], st.force_fixed[d], st.force_side[0][d], st.force_side[1][d]});
+    return v;
+  }
+  void unpackBodies(const std::vector<double>& v) {
+    if (v.size() != 18) throw std::runtime_error("checkpoint bodies/lid has the wrong size");
+    BodyState& st = body_state_;
+    lid_vy_ = v[0]; lid_ay_ = v[1]; st.lid_height = v[2]; st.lid_vx = v[3]; st.lid_vy = v[4]; st.lid_load = v[5];
+    for (int d = 0; d < 3; ++d) {
+      st.force_lid[d] = v[size_t(6 + 4 * d)];
+      st.force_fixed[d] = v[size_t(7 + 4 * d)];
+      st.force_side[0][d] = v[size_t(8 + 4 * d)];
+      st.force_side[1][d] = v[size_t(9 + 4 * d)];
+    }
+  }
+
+  /// Sum the loads of the last force pass on the bodies and the lid's acceleration at time t
+  /// from them: (F_y - r(t) W) / M - gamma V.
+  void updateBodies(double t = 0.0) {
+    const BodyParams& b = prm_.bodies;
+    bodyLoads<Exec>(p_, b.motion, wall_load_, b.fixed_plane, b.lid_plane, b.side_walls,
+                    (b.side_walls[0] >= 0) + (b.side_walls[1] >= 0), prm_.gravity, body_scratch_, body_out_);
+    const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), body_out_);
+    BodyState& st = body_state_;
+    for (int d = 0; d < 3; ++d) {
+      st.force_fixed[d] = h(body_load_fixed + d);
+      st.force_lid[d] = h(body_load_lid + d);
+      for (int k = 0; k < 2; ++k) st.force_side[k][d] = b.side_walls[k] >= 0 ? h(body_load_extra + 3 * k + d) : 0.0;
+    }
+    const double ramp = b.load_ramp > 0 ? std::min(1.0, t / b.load_ramp) : 1.0;
+    st.lid_load = ramp * b.lid_load;
+    st.lid_height = b.lid_plane >= 0 ? walls_.planes[b.lid_plane].point[1] : std::nan("");
+    if (b.lid_mass > 0) lid_ay_ = (st.force_lid[1] - st.lid_load) / b.lid_mass - b.lid_damping * lid_vy_;
+  }
+
   void advanceWalls() {
     for (int k = 0; k < walls_.n_planes; ++k)
       for (int d = 0; d < 3; ++d) walls_.planes[k].point[d] += prm_.dt * walls_.planes[k].velocity[d];
@@ -458,6 +577,11 @@ class Simulation {
   SlotForces<mem> slot_forces_;
   View<real**> wall_load_;      ///< per-particle wall loads of a recorded step (recordWallLoads)
   bool record_walls_ = false;
+  bool has_bodies_ = false;     ///< prm_.bodies has body species (shear cell)
+  double lid_vy_ = 0, lid_ay_ = 0;  ///< the lid's vertical velocity [m/s] and acceleration [m/s^2]
+  BodyState body_state_;
+  View<double**> body_scratch_;
+  View<double*> body_out_;
   long loads_step_ = -1;        ///< the step whose force pass recorded wall_load_ (-1: none)
   double time_ = 0;
   long step_ = 0;

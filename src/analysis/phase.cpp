@@ -186,6 +186,10 @@ Report capillaryReport(const Scene& s, const Options& opt, double g) {
     const double delta = 0.2 * R;
     r.shear_rate = 2 * w * R * R / (delta * delta);
     r.shear_source = "tumbler estimate 2 omega R^2/delta^2, delta = R/5";
+  } else if (s.kind == SceneKind::ShearCell && s.shear.lid_speed > 0) {
+    // Uniform shear across the bed: U / bed_height (a run measures the real, localised rate).
+    r.shear_rate = s.shear.lid_speed / s.shear.bed_height;
+    r.shear_source = "shear cell estimate lid_speed/bed_height";
   }
   if (r.shear_rate > 0) {
     r.co11 = o.s1.wet ? collisionNumber(gamma, c1, R1, p1, r.lambda2, r.shear_rate) : 0.0;
