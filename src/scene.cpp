@@ -1,16 +1,18 @@
 // Scene parsing and validation (host only). The format is documented key by key in
 // docs/scene-format.md; this file is its executable form. Every error is a dem::SceneError of the
 // form  "<file>: key '<dotted.key>': value <as written> is not allowed: <what is allowed>".
+// The Reader and its message helpers are in src/scene/reader.hpp; kind = "shear_cell" is
+// validated in src/scene/shear_cell_keys.cpp.
 #include "scene.hpp"
 
 #include <toml++/toml.h>
 
 #include "io/lammps_data.hpp"
+#include "scene/reader.hpp"
+#include "scene/validate.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -18,16 +20,37 @@
 #include <sstream>
 
 namespace dem {
+namespace scene_detail {
+
+/// 1 or 2 species, fractions summing to 1 (tumbler and shear cell; see validate.hpp).
+void checkSpeciesMix(const Scene& s, const Reader& top, const std::string& kind) {
+  if (s.species.size() > 2)
+    top.fail("species", std::to_string(s.species.size()) +
+                            " [[species]] tables given: kind = \"" + kind + "\" needs 1 or 2 species");
+  double sum = 0;
+  for (const auto& sp : s.species) sum += sp.fraction;
+  if (!s.data && std::abs(sum - 1.0) > 1e-9) {
+    const std::string last = "species." + std::to_string(s.species.size() - 1);
+    if (!top.find("species")->as_array()->back().as_table()->get("fraction"))
+      top.fail(last + ".fraction", "required key is missing: species fractions must sum to 1 (within 1e-9)");
+    Reader(s.source, top.find("species")->as_array()->back().as_table(), last)
+        .reject("fraction", "species fractions must sum to 1 (within 1e-9); they sum to " +
+                                shortestDouble(sum));
+  }
+}
+
+}  // namespace scene_detail
+
 namespace {
 
-constexpr std::size_t kMaxSceneBytes = 1u << 20;  // 1 MiB: larger files are refused unparsed
-constexpr double kPi = 3.14159265358979323846;
+using namespace scene_detail;
 
-using Keys = std::vector<std::string>;
+constexpr std::size_t kMaxSceneBytes = 1u << 20;  // 1 MiB: larger files are refused unparsed
+
 // The schema: allowed keys per table. Parser and --set both use these lists.
 const Keys kTopKeys = {"kind",    "run",         "species",       "wall",    "model",   "tumbler",
                        "impact",  "capillary",   "lubrication",   "van_der_waals", "coulomb",
-                       "adhesion", "box",     "initial"};
+                       "adhesion", "box",     "initial",     "shear_cell"};
 const Keys kRunKeys = {"dt_fraction", "dt", "max_impact_speed", "duration", "snapshot_interval",
                        "series_interval", "skin", "reorder_every", "seed", "gravity",
                        "png_each_snapshot", "checkpoint_interval", "checkpoint_wall_interval"};
@@ -65,260 +88,8 @@ const Keys* tableKeys(const std::string& table) {
   if (table == "adhesion") return &kAdhesionKeys;
   if (table == "box") return &kBoxKeys;
   if (table == "initial") return &kInitialKeys;
+  if (table == "shear_cell") return &kShearCellKeys;
   return nullptr;
-}
-
-std::string join(const Keys& keys, const char* sep = ", ") {
-  std::string s;
-  for (const auto& k : keys) s += (s.empty() ? "" : sep) + k;
-  return s;
-}
-
-/// "\"a\" | \"b\"": the allowed strings of a choice, for messages.
-std::string quotedList(const Keys& keys) {
-  Keys quoted;
-  for (const auto& k : keys) quoted.push_back("\"" + k + "\"");
-  return join(quoted, " | ");
-}
-
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-/// Up to three allowed keys nearest to `key` (edit distance), nearest first.
-Keys nearest(const std::string& key, const Keys& allowed) {
-  Keys sorted = allowed;
-  std::stable_sort(sorted.begin(), sorted.end(), [&](const std::string& a, const std::string& b) {
-    return editDistance(key, a) < editDistance(key, b);
-  });
-  if (sorted.size() > 3) sorted.resize(3);
-  return sorted;
-}
-
-/// Shortest decimal that reads back to the same double (so 0.1 prints as "0.1").
-std::string shortestDouble(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[40];
-  for (int p = 1; p <= 17; ++p) {
-    std::snprintf(buf, sizeof buf, "%.*g", p, v);
-    if (std::strtod(buf, nullptr) == v) {
-      // %g switches to an exponent once it exceeds the precision: 90 would print as 9e+01.
-      const double a = std::abs(v);
-      if (a >= 1 && a < 1e15 && std::strchr(buf, 'e'))
-        std::snprintf(buf, sizeof buf, "%.*g", static_cast<int>(std::floor(std::log10(a))) + 1, v);
-      break;
-    }
-  }
-  return buf;
-}
-
-/// The value roughly as written in TOML, for messages. Containers are summarised.
-std::string valueText(const toml::node& n) {
-  if (auto d = n.as_floating_point()) {  // keep a float looking like one: 20.0, not 20
-    std::string t = shortestDouble(d->get());
-    return t.find_first_of(".eni") == std::string::npos ? t + ".0" : t;
-  }
-  if (auto i = n.as_integer()) return std::to_string(i->get());
-  if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
-  if (auto s = n.as_string()) {
-    std::string v = s->get();
-    if (v.size() > 60) v = v.substr(0, 57) + "...";
-    return "\"" + v + "\"";
-  }
-  if (auto a = n.as_array()) {
-    std::string s = "[";
-    for (std::size_t k = 0; k < a->size() && k < 6; ++k)
-      s += (k ? ", " : "") + ((*a)[k].is_value() ? valueText((*a)[k]) : std::string("[...]"));
-    return s + (a->size() > 6 ? ", ...]" : "]");
-  }
-  if (n.is_table()) return "{...}";
-  std::ostringstream os;  // dates and times
-  n.visit([&](auto&& v) { os << v; });
-  return os.str();
-}
-
-const char* typeName(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
-  }
-}
-
-/// Allowed interval of a real value; prints as "> 0", ">= 0" or "in (0, 1]".
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = true, hi_open = true;
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-  std::string text() const {
-    const bool lo_inf = std::isinf(lo), hi_inf = std::isinf(hi);
-    if (lo_inf && hi_inf) return "finite";
-    if (hi_inf) return std::string(lo_open ? "> " : ">= ") + shortestDouble(lo);
-    if (lo_inf) return std::string(hi_open ? "< " : "<= ") + shortestDouble(hi);
-    return std::string("in ") + (lo_open ? "(" : "[") + shortestDouble(lo) + ", " +
-           shortestDouble(hi) + (hi_open ? ")" : "]");
-  }
-};
-const Range kAny{};
-const Range kPositive{0.0};
-const Range kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, true};
-Range interval(double lo, bool lo_open, double hi, bool hi_open) { return {lo, hi, lo_open, hi_open}; }
-
-/// Reads one table of the scene, checking each key's type and range. `path` is the dotted
-/// prefix used in messages ("tumbler", "species.1").
-class Reader {
- public:
-  Reader(const std::string& file, const toml::table* table, std::string path)
-      : file_(file), table_(table), path_(std::move(path)) {}
-
-  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-  const toml::node* find(const std::string& k) const { return table_ ? table_->get(k) : nullptr; }
-  bool has(const std::string& k) const { return find(k) != nullptr; }
-
-  [[noreturn]] void fail(const std::string& k, const std::string& msg) const {
-    throw SceneError(file_ + ": key '" + key(k) + "': " + msg);
-  }
-  [[noreturn]] void reject(const std::string& k, const std::string& allowed) const {
-    fail(k, "value " + valueText(*find(k)) + " is not allowed: " + allowed);
-  }
-  [[noreturn]] void missing(const std::string& k, const std::string& expected) const {
-    fail(k, "required key is missing: must be " + expected);
-  }
-
-  /// Every key of the table must be in `allowed`; `hint` is appended to the message.
-  void onlyKeys(const Keys& allowed, const std::string& hint = "") const {
-    if (!table_) return;
-    for (const auto& [k, node] : *table_) {
-      const std::string name(k.str());
-      if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
-      const std::string near = nearest(name, allowed).front();
-      const bool close = editDistance(name, near) <= std::max<std::size_t>(2, name.size() / 3);
-      const std::string where = path_.empty() ? " at top level"
-                                : path_.rfind("species.", 0) == 0 ? " in [[species]]"
-                                                                  : " in [" + path_ + "]";
-      fail(name, std::string("unknown key") + (close ? " (did you mean '" + near + "'?)" : "") +
-                     "; allowed keys" + where + ": " + join(allowed) + hint);
-    }
-  }
-
-  /// A real number (TOML float or integer), finite and within `range`; `def` when absent.
-  double real(const std::string& k, const Range& range, const std::string& unit,
-              std::optional<double> def = std::nullopt) const {
-    const std::string want = "a number " + range.text() + (unit.empty() ? "" : " " + unit);
-    const toml::node* n = find(k);
-    if (!n) {
-      if (!def) missing(k, want);
-      return *def;
-    }
-    double v = 0;
-    if (auto f = n->as_floating_point()) v = f->get();
-    else if (auto i = n->as_integer()) v = static_cast<double>(i->get());
-    else reject(k, "must be " + want + ", got " + typeName(*n));
-    if (!std::isfinite(v)) reject(k, "must be a finite number (" + want + ")");
-    if (!range.contains(v)) reject(k, "must be " + range.text() + (unit.empty() ? "" : " " + unit));
-    return v;
-  }
-
-  /// An integer (TOML integer only: 3.0 is refused) in [lo, hi].
-  long long integer(const std::string& k, long long lo, long long hi,
-                    std::optional<long long> def = std::nullopt) const {
-    const std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    const toml::node* n = find(k);
-    if (!n) {
-      if (!def) missing(k, range);
-      return *def;
-    }
-    auto i = n->as_integer();
-    if (!i) reject(k, "must be " + range + ", got " + typeName(*n));
-    if (i->get() < lo || i->get() > hi) reject(k, "must be " + range);
-    return i->get();
-  }
-
-  bool boolean(const std::string& k, bool def) const {
-    const toml::node* n = find(k);
-    if (!n) return def;
-    auto b = n->as_boolean();
-    if (!b) reject(k, std::string("must be true or false, got ") + typeName(*n));
-    return b->get();
-  }
-
-  std::string string(const std::string& k) const {
-    const toml::node* n = find(k);
-    if (!n) missing(k, "a non-empty string");
-    auto s = n->as_string();
-    if (!s || s->get().empty()) reject(k, std::string("must be a non-empty string, got ") + typeName(*n));
-    return s->get();
-  }
-
-  /// One of `allowed` (a string); returns its index.
-  std::size_t choice(const std::string& k, const Keys& allowed,
-                     std::optional<std::size_t> def = std::nullopt) const {
-    const std::string want = "one of " + quotedList(allowed);
-    const toml::node* n = find(k);
-    if (!n) {
-      if (!def) missing(k, want);
-      return *def;
-    }
-    auto s = n->as_string();
-    if (!s) reject(k, "must be " + want + ", got " + typeName(*n));
-    auto it = std::find(allowed.begin(), allowed.end(), s->get());
-    if (it == allowed.end()) reject(k, "must be " + want);
-    return static_cast<std::size_t>(it - allowed.begin());
-  }
-
-  std::array<double, 3> vec3(const std::string& k, const std::string& unit,
-                             std::array<double, 3> def) const {
-    const toml::node* n = find(k);
-    if (!n) return def;
-    const std::string want = "an array of 3 finite numbers [x, y, z] " + unit;
-    auto a = n->as_array();
-    if (!a || a->size() != 3) reject(k, "must be " + want);
-    std::array<double, 3> v{};
-    for (std::size_t c = 0; c < 3; ++c) {
-      const toml::node& e = (*a)[c];
-      if (auto f = e.as_floating_point()) v[c] = f->get();
-      else if (auto i = e.as_integer()) v[c] = static_cast<double>(i->get());
-      else reject(k, "must be " + want);
-      if (!std::isfinite(v[c])) reject(k, "must be " + want);
-    }
-    return v;
-  }
-
- private:
-  const std::string& file_;
-  const toml::table* table_;
-  std::string path_;
-};
-
-/// The sub-table `name` of the root: nullptr when absent, error when not a table.
-const toml::table* subTable(const Reader& root, const toml::table& t, const std::string& name,
-                            bool required, const std::string& why) {
-  const toml::node* n = t.get(name);
-  if (!n) {
-    if (required) root.missing(name, "a table [" + name + "]" + why);
-    return nullptr;
-  }
-  if (!n->is_table()) root.reject(name, "must be a table [" + name + "], got " + typeName(*n));
-  return n->as_table();
 }
 
 /// The cohesion keys shared by [[species]] and [wall]: wet, contact_angle_deg, surface_energy
@@ -366,7 +137,7 @@ void validateSpecies(Scene& s, const toml::table& root, const Reader& top) {
       r.missing("yield_stress", "a number > 0 Pa when " + normal_name);
     sp.yield_stress = r.real("yield_stress", plastic ? kPositive : kNonNegative, "Pa", 0.0);
     if (s.kind == SceneKind::Impact && r.has("fraction"))
-      r.reject("fraction", "species fractions are only used by kind = \"tumbler\"");
+      r.reject("fraction", "species fractions are only used by kind = \"tumbler\" and \"shear_cell\"");
     sp.fraction = r.real("fraction", interval(0, true, 1, false), "", 1.0);
     readCohesionMaterial(s, r, sp.wet, sp.contact_angle_deg, sp.surface_energy, sp.hamaker);
     sp.charge = r.real("charge", kAny, "C", 0.0);
@@ -409,22 +180,9 @@ void validateTumbler(Scene& s, const toml::table* t, const Reader& top) {
     r.reject("rpm", "must be > 0 rev/min and below the critical (centrifuging) speed " +
                         shortestDouble(std::floor(rpm_crit)) + " rev/min = sqrt(2|g|/D)*60/(2 pi)");
 
-  if (s.species.size() > 2)
-    top.fail("species", std::to_string(s.species.size()) +
-                            " [[species]] tables given: kind = \"tumbler\" needs 1 or 2 species");
-  double sum = 0, dmax = 0;
-  for (const auto& sp : s.species) {
-    sum += sp.fraction;
-    dmax = std::max(dmax, 2 * sp.radius);
-  }
-  if (!s.data && std::abs(sum - 1.0) > 1e-9) {
-    const std::string last = "species." + std::to_string(s.species.size() - 1);
-    if (!top.find("species")->as_array()->back().as_table()->get("fraction"))
-      top.fail(last + ".fraction", "required key is missing: species fractions must sum to 1 (within 1e-9)");
-    Reader(s.source, top.find("species")->as_array()->back().as_table(), last)
-        .reject("fraction", "species fractions must sum to 1 (within 1e-9); they sum to " +
-                                shortestDouble(sum));
-  }
+  checkSpeciesMix(s, top, "tumbler");
+  double dmax = 0;
+  for (const auto& sp : s.species) dmax = std::max(dmax, 2 * sp.radius);
   for (std::size_t i = 0; i < s.species.size(); ++i)
     if (2 * s.species[i].radius > tu.diameter / 4)
       Reader(s.source, top.find("species")->as_array()->at(i).as_table(), "species." + std::to_string(i))
@@ -557,6 +315,12 @@ void readInitial(Scene& s, const toml::table& root, const Reader& top) {
     top.fail("initial", "table [initial] is not allowed when kind = \"impact\" (impacts place their own "
                         "one or two spheres); allowed with kind = \"tumbler\" or \"box\"");
   Reader r(s.source, t, "initial");
+  if (s.kind == SceneKind::ShearCell) {
+    const std::string why = "kind = \"shear_cell\" fills its own bed (shear_cell.bed_height, shear_cell.initial); "
+                            "a LAMMPS data file is not supported for the shear cell: remove [initial]";
+    if (r.has("lammps_data")) r.reject("lammps_data", why);
+    top.fail("initial", "table [initial] is not allowed when kind = \"shear_cell\" (" + why + ")");
+  }
   r.onlyKeys(kInitialKeys);
   s.initial.lammps_data = r.string("lammps_data");
   s.initial.relax_overlaps = r.boolean("relax_overlaps", false);
@@ -639,20 +403,27 @@ Scene validate(const toml::table& root, const std::string& source) {
   Scene s;
   s.source = source;
   Reader top(s.source, &root, "");
-  if (root.empty()) top.missing("kind", "\"tumbler\", \"impact\" or \"box\" (the file is empty)");
+  if (root.empty())
+    top.missing("kind", "\"tumbler\", \"impact\", \"box\" or \"shear_cell\" (the file is empty)");
   top.onlyKeys(kTopKeys);
-  const SceneKind kinds[] = {SceneKind::Impact, SceneKind::Tumbler, SceneKind::Box};
-  s.kind = kinds[top.choice("kind", {"impact", "tumbler", "box"})];
+  const Keys kind_names = {"impact", "tumbler", "box", "shear_cell"};  // order = kinds
+  const SceneKind kinds[] = {SceneKind::Impact, SceneKind::Tumbler, SceneKind::Box, SceneKind::ShearCell};
+  const std::size_t kind_index = top.choice("kind", kind_names);
+  s.kind = kinds[kind_index];
   const bool tumbler = s.kind == SceneKind::Tumbler;
   const bool box = s.kind == SceneKind::Box;
-  const std::string kind_name = tumbler ? "tumbler" : box ? "box" : "impact";
+  const bool shear = s.kind == SceneKind::ShearCell;
+  const std::string& kind_name = kind_names[kind_index];
   const toml::table* tu = subTable(top, root, "tumbler", false, "");
   const toml::table* im = subTable(top, root, "impact", false, "");
   const toml::table* bx = subTable(top, root, "box", false, "");
+  const toml::table* sc = subTable(top, root, "shear_cell", false, "");
   if (!(s.kind == SceneKind::Impact) && im)
     top.fail("impact", "table [impact] is not allowed when kind = \"" + kind_name + "\"");
   if (!tumbler && tu) top.fail("tumbler", "table [tumbler] is not allowed when kind = \"" + kind_name + "\"");
   if (!box && bx) top.fail("box", "table [box] is not allowed when kind = \"" + kind_name + "\"");
+  if (!shear && sc)
+    top.fail("shear_cell", "table [shear_cell] is not allowed when kind = \"" + kind_name + "\"");
 
   const toml::table* model = subTable(top, root, "model", true, " with keys normal, tangential");
   Reader m(s.source, model, "model");
@@ -676,6 +447,9 @@ Scene validate(const toml::table& root, const std::string& source) {
     r.reject("duration", "kind = \"tumbler\" runs for tumbler.revolutions; remove run.duration");
   if (box && r.has("duration"))
     r.reject("duration", "kind = \"box\" runs for box.steps; remove run.duration");
+  if (shear && !r.has("duration"))
+    r.missing("duration", "a number > 0 s when kind = \"shear_cell\" (the shearing time after "
+                          "shear_cell.settle_time)");
   if (!tumbler && !box) rs.duration = r.real("duration", kPositive, "s");
   rs.snapshot_interval = r.real("snapshot_interval", kNonNegative, "s", 0.0);
   rs.series_interval = r.real("series_interval", kNonNegative, "s", 0.0);
@@ -702,6 +476,9 @@ Scene validate(const toml::table& root, const std::string& source) {
   } else if (tumbler) {
     if (!tu) top.missing("tumbler", "a table [tumbler] when kind = \"tumbler\"");
     validateTumbler(s, tu, top);
+  } else if (shear) {
+    if (!sc) top.missing("shear_cell", "a table [shear_cell] when kind = \"shear_cell\"");
+    validateShearCell(s, sc, top, r);
   } else {
     if (!im) top.missing("impact", "a table [impact] when kind = \"impact\"");
     validateImpact(s, im);
@@ -719,12 +496,16 @@ Scene validate(const toml::table& root, const std::string& source) {
   if (s.kind == SceneKind::Impact && rs.max_impact_speed < s.impact.speed)
     r.reject("max_impact_speed", "must be >= impact.speed = " + shortestDouble(s.impact.speed) + " m/s");
 
-  // Walls: the drum (tumbler) and the plane (impact on a plane) need a material.
+  // Walls: the drum (tumbler), the plane (impact on a plane) and the shear cell's floor, lid,
+  // beads and side walls need a material.
   const bool box_walls = box && !(s.box.periodic[0] && s.box.periodic[1] && s.box.periodic[2]);
-  const bool need_wall = tumbler || box_walls || (s.kind == SceneKind::Impact && s.impact.target == "plane");
+  const bool need_wall =
+      tumbler || shear || box_walls || (s.kind == SceneKind::Impact && s.impact.target == "plane");
   const toml::table* wall = subTable(top, root, "wall", need_wall,
-                                     tumbler ? " (the drum wall)" : box ? " (the box walls of the non-periodic axes)"
-                                                                        : " (the target plane)");
+                                     tumbler ? " (the drum wall)"
+                                     : shear ? " (the shear cell's floor, lid, their beads and the side walls)"
+                                     : box   ? " (the box walls of the non-periodic axes)"
+                                             : " (the target plane)");
   if (wall) {
     Reader w(s.source, wall, "wall");
     w.onlyKeys(kWallKeys);

@@ -5,6 +5,8 @@
 
 #include "test_util.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -798,4 +800,280 @@ TEST(SceneData, TumblerFromADataFileStartsFromExactlyThosePositions) {
   EXPECT_NE(msg.find("atom id 1"), std::string::npos) << msg;
   EXPECT_NE(msg.find("overlaps the drum wall"), std::string::npos) << msg;
   EXPECT_NE(msg.find("beyond the limit 0.3"), std::string::npos) << msg;
+}
+
+// ---- kind = "shear_cell" ---------------------------------------------------------------------
+
+namespace {
+
+// The smallest valid shear cell: every optional [shear_cell] key left out. Species radii 1.5 and
+// 1 mm, so the largest diameter is 3 mm.
+const char* kShearScene = R"(kind = "shear_cell"
+[run]
+duration = 0.5
+[[species]]
+name = "large"
+radius = 1.5e-3
+density = 2500
+youngs_modulus = 1e8
+poisson_ratio = 0.3
+friction = 0.3
+fraction = 0.4
+[[species]]
+name = "small"
+radius = 1.0e-3
+density = 2500
+youngs_modulus = 1e8
+poisson_ratio = 0.3
+friction = 0.3
+fraction = 0.6
+[wall]
+youngs_modulus = 2e8
+poisson_ratio = 0.25
+friction = 0.4
+[model]
+normal = "hertz"
+tangential = "mindlin"
+[shear_cell]
+length = 0.03
+width = 0.01
+bed_height = 0.02
+lid_speed = 0.2
+lid_mass_per_area = 149
+)";
+
+/// `text` without its (unique) line `line` (given without the newline).
+std::string withoutLine(std::string text, const std::string& line) {
+  const auto pos = text.find(line + "\n");
+  EXPECT_NE(pos, std::string::npos) << line;
+  if (pos != std::string::npos) text.erase(pos, line.size() + 1);
+  return text;
+}
+
+/// The error of parsing `text` with `overrides`, checked to start with the file name and to
+/// contain every one of `parts`.
+void expectShearError(const std::string& text, const std::vector<std::string>& overrides,
+                      const std::vector<std::string>& parts) {
+  const std::string msg = errorOf([&] { dem::parseScene(text, "shear.toml", overrides); });
+  EXPECT_EQ(msg.rfind("shear.toml: ", 0), 0u) << msg;
+  for (const auto& part : parts) EXPECT_NE(msg.find(part), std::string::npos) << msg;
+}
+
+}  // namespace
+
+TEST(SceneShearCell, MinimalSceneParsesWithEveryDefault) {
+  const dem::Scene s = dem::parseScene(kShearScene, "shear.toml");
+  ASSERT_EQ(s.kind, dem::SceneKind::ShearCell);
+  ASSERT_EQ(s.species.size(), 2u);
+  EXPECT_EQ(s.species[0].fraction, 0.4);
+  EXPECT_EQ(s.species[1].fraction, 0.6);
+  EXPECT_EQ(s.run.duration, 0.5);
+  EXPECT_EQ(s.run.gravity, (std::array<double, 3>{0.0, -9.81, 0.0}));
+  EXPECT_EQ(s.wall.youngs_modulus, 2e8);
+  EXPECT_EQ(s.wall.friction, 0.4);
+  const dem::ShearCellSpec& c = s.shear;
+  // Required keys as given.
+  EXPECT_EQ(c.length, 0.03);
+  EXPECT_EQ(c.width, 0.01);
+  EXPECT_EQ(c.bed_height, 0.02);
+  EXPECT_EQ(c.lid_speed, 0.2);
+  EXPECT_EQ(c.lid_mass_per_area, 149.0);
+  // Every default as docs/scene-format.md states it.
+  EXPECT_EQ(c.side_walls, "planes");
+  EXPECT_EQ(c.initial, "layered");
+  EXPECT_EQ(c.rps, 0.0);
+  EXPECT_EQ(c.mean_radius, 0.0);
+  EXPECT_EQ(c.lid_pressure, 0.0);
+  EXPECT_EQ(c.lid_damping, 0.0);
+  EXPECT_EQ(c.load_ramp, 0.0);
+  EXPECT_EQ(c.settle_time, 0.0);
+  EXPECT_EQ(c.mold_radius, 1.5e-3);  // 0 = the largest species radius, resolved
+  EXPECT_EQ(c.mold_coverage, 0.5);
+  EXPECT_EQ(c.profile_bins, 0);
+  EXPECT_EQ(c.segregation_cells, 0);
+  EXPECT_FALSE(c.until_stationary);
+  EXPECT_EQ(c.max_duration, 0.0);
+  // The other kinds' tables keep their defaults; the time-step check accepts the scene.
+  EXPECT_EQ(s.tumbler.diameter, 0.0);
+  EXPECT_NO_THROW(dem::chooseTimeStep(s));
+  // The stored text is the scene.
+  const dem::Scene again = dem::parseScene(s.text, "again.toml");
+  EXPECT_EQ(again.text, s.text);
+  EXPECT_EQ(again.shear.lid_speed, c.lid_speed);
+  EXPECT_EQ(again.shear.mold_radius, c.mold_radius);
+}
+
+TEST(SceneShearCell, EveryOptionalKeyIsReadAsGiven) {
+  const dem::Scene s = dem::parseScene(
+      kShearScene, "shear.toml",
+      {"shear_cell.side_walls=\"periodic\"", "shear_cell.initial=\"mixed\"", "shear_cell.lid_pressure=1460",
+       "shear_cell.lid_damping=20", "shear_cell.load_ramp=0.05", "shear_cell.settle_time=0.1",
+       "shear_cell.mold_radius=0.4e-3", "shear_cell.mold_coverage=0.9", "shear_cell.profile_bins=10000",
+       "shear_cell.segregation_cells=7", "run.gravity=[0, -1.62, 0]", "shear_cell.lid_mass_per_area=0"});
+  const dem::ShearCellSpec& c = s.shear;
+  EXPECT_EQ(c.side_walls, "periodic");
+  EXPECT_EQ(c.initial, "mixed");
+  EXPECT_EQ(c.lid_pressure, 1460.0);
+  EXPECT_EQ(c.lid_damping, 20.0);
+  EXPECT_EQ(c.load_ramp, 0.05);
+  EXPECT_EQ(c.settle_time, 0.1);
+  EXPECT_EQ(c.mold_radius, 0.4e-3);
+  EXPECT_EQ(c.mold_coverage, 0.9);
+  EXPECT_EQ(c.profile_bins, 10000);
+  EXPECT_EQ(c.segregation_cells, 7);
+  EXPECT_EQ(c.lid_mass_per_area, 0.0);
+  EXPECT_EQ(s.run.gravity[1], -1.62);
+  // A zero gravity is along -y too (g = 0).
+  EXPECT_NO_THROW(dem::parseScene(kShearScene, "shear.toml", {"run.gravity=[0, 0, 0]"}));
+}
+
+TEST(SceneShearCell, RpsAndMeanRadiusGiveTheLidSpeed) {
+  const std::string text = withoutLine(kShearScene, "lid_speed = 0.2");
+  const dem::Scene s =
+      dem::parseScene(text, "shear.toml", {"shear_cell.rps=0.37", "shear_cell.mean_radius=0.0825"});
+  EXPECT_EQ(s.shear.rps, 0.37);
+  EXPECT_EQ(s.shear.mean_radius, 0.0825);
+  EXPECT_DOUBLE_EQ(s.shear.lid_speed, 2 * kPi * 0.0825 * 0.37);
+  // rps needs mean_radius; mean_radius is only for rps.
+  expectShearError(text, {"shear_cell.rps=0.37"}, {"key 'shear_cell.mean_radius'", "missing", "> 0 m"});
+  expectShearError(text, {"shear_cell.rps=0.37", "shear_cell.mean_radius=0"},
+                   {"key 'shear_cell.mean_radius'", "value 0 is not allowed", "> 0 m"});
+  expectShearError(kShearScene, {"shear_cell.mean_radius=0.0825"},
+                   {"key 'shear_cell.mean_radius'", "only used with shear_cell.rps"});
+  expectShearError(text, {"shear_cell.rps=-1", "shear_cell.mean_radius=0.1"},
+                   {"key 'shear_cell.rps'", "value -1", ">= 0 rev/s"});
+}
+
+TEST(SceneShearCell, LidSpeedAndRpsTogetherOrNeitherAreRefusedNamingBoth) {
+  expectShearError(kShearScene, {"shear_cell.rps=0.37", "shear_cell.mean_radius=0.0825"},
+                   {"key 'shear_cell.rps'", "value 0.37", "shear_cell.lid_speed", "exactly one of"});
+  expectShearError(withoutLine(kShearScene, "lid_speed = 0.2"), {},
+                   {"key 'shear_cell.lid_speed'", "missing", "shear_cell.rps", "shear_cell.mean_radius"});
+  expectShearError(kShearScene, {"shear_cell.lid_speed=-0.1"},
+                   {"key 'shear_cell.lid_speed'", "value -0.1", ">= 0 m/s"});
+}
+
+TEST(SceneShearCell, RunDurationIsRequiredAndPositive) {
+  expectShearError(withoutLine(kShearScene, "duration = 0.5"), {},
+                   {"key 'run.duration'", "required key is missing", "> 0 s", "shear_cell"});
+  expectShearError(kShearScene, {"run.duration=0"}, {"key 'run.duration'", "value 0 is not allowed", "> 0 s"});
+}
+
+TEST(SceneShearCell, GravityMustPointAlongMinusY) {
+  for (const std::string g : {"[0, 0, -9.81]", "[0.1, -9.81, 0]", "[0, -9.81, 1e-3]", "[0, 9.81, 0]"}) {
+    SCOPED_TRACE(g);
+    expectShearError(kShearScene, {"run.gravity=" + g}, {"key 'run.gravity'", "vertical is y", "[0, -g, 0]"});
+  }
+  // A tumbler scene keeps any gravity.
+  EXPECT_NO_THROW(dem::loadScene(kScenes + "/tumbler.toml", {"run.gravity=[0.5, -9.81, 0]"}));
+}
+
+TEST(SceneShearCell, UntilStationaryNeedsAMaxDurationBeyondTheRun) {
+  expectShearError(kShearScene, {"shear_cell.until_stationary=true"},
+                   {"key 'shear_cell.max_duration'", "missing", "> run.duration", "until_stationary = true"});
+  expectShearError(kShearScene, {"shear_cell.until_stationary=true", "shear_cell.max_duration=0.5"},
+                   {"key 'shear_cell.max_duration'", "value 0.5", "must be > run.duration = 0.5 s"});
+  expectShearError(kShearScene, {"shear_cell.max_duration=2"},
+                   {"key 'shear_cell.max_duration'", "only used with shear_cell.until_stationary = true"});
+  const dem::Scene s =
+      dem::parseScene(kShearScene, "shear.toml", {"shear_cell.until_stationary=true", "shear_cell.max_duration=2"});
+  EXPECT_TRUE(s.shear.until_stationary);
+  EXPECT_EQ(s.shear.max_duration, 2.0);
+}
+
+TEST(SceneShearCell, MoldRadiusDefaultIsTheLargestSpeciesRadius) {
+  // The larger species second this time: the default follows the largest radius, not species 0.
+  const dem::Scene s = dem::parseScene(kShearScene, "shear.toml", {"species.1.radius=1.7e-3"});
+  double rmax = 0;
+  for (const auto& sp : s.species) rmax = std::max(rmax, sp.radius);
+  EXPECT_EQ(rmax, 1.7e-3);
+  EXPECT_EQ(s.shear.mold_radius, rmax);
+  // An explicit 0 is the default too; a given radius is kept; a negative one is refused.
+  EXPECT_EQ(dem::parseScene(kShearScene, "shear.toml", {"shear_cell.mold_radius=0"}).shear.mold_radius, 1.5e-3);
+  EXPECT_EQ(dem::parseScene(kShearScene, "shear.toml", {"shear_cell.mold_radius=2e-3"}).shear.mold_radius, 2e-3);
+  expectShearError(kShearScene, {"shear_cell.mold_radius=-1e-3"},
+                   {"key 'shear_cell.mold_radius'", "value -0.001", ">= 0 m"});
+}
+
+TEST(SceneShearCell, OtherKindsTablesAreRefusedAndTheReverse) {
+  const std::string text = kShearScene;
+  expectShearError(text + "[tumbler]\ndiameter = 0.06\n", {},
+                   {"key 'tumbler'", "table [tumbler] is not allowed when kind = \"shear_cell\""});
+  expectShearError(text + "[impact]\nspeed = 1\n", {},
+                   {"key 'impact'", "table [impact] is not allowed when kind = \"shear_cell\""});
+  expectShearError(text + "[box]\nsteps = 1\n", {},
+                   {"key 'box'", "table [box] is not allowed when kind = \"shear_cell\""});
+  // [shear_cell] with another kind.
+  const std::string tumbler = kScenes + "/tumbler.toml";
+  std::string msg = errorOf([&] { dem::loadScene(tumbler, {"shear_cell.length=0.03"}); });
+  EXPECT_NE(msg.find(tumbler + ": key 'shear_cell': table [shear_cell] is not allowed when kind = \"tumbler\""),
+            std::string::npos) << msg;
+  // kind = "shear_cell" without its table; the kind list and the empty-file message name it.
+  expectShearError(text.substr(0, text.find("[shear_cell]")), {},
+                   {"key 'shear_cell'", "required key is missing", "[shear_cell]"});
+  expectShearError(text, {"kind=\"shearcell\""}, {"key 'kind'", "\"impact\" | \"tumbler\" | \"box\" | \"shear_cell\""});
+  msg = errorOf([&] { dem::parseScene("", "empty.toml"); });
+  EXPECT_NE(msg.find("\"shear_cell\""), std::string::npos) << msg;
+  // [wall] is required (floor, lid, beads, side walls); [initial] (a data file) is not supported.
+  const auto w0 = text.find("[wall]"), w1 = text.find("[model]");
+  expectShearError(text.substr(0, w0) + text.substr(w1), {}, {"key 'wall'", "required key is missing", "lid"});
+  expectShearError(text + "[initial]\nlammps_data = \"atoms.data\"\n", {},
+                   {"key 'initial.lammps_data'", "atoms.data", "not supported", "shear_cell"});
+  expectShearError(text + "[initial]\nrelax_overlaps = true\n", {},
+                   {"key 'initial'", "not allowed when kind = \"shear_cell\""});
+}
+
+TEST(SceneShearCell, UnknownKeySuggestsTheNearOne) {
+  std::string text = kShearScene;
+  text.replace(text.find("lid_mass_per_area = 149"), std::string("lid_mass_per_area").size(), "lid_mass_per_are");
+  expectShearError(text, {}, {"key 'shear_cell.lid_mass_per_are'", "unknown key", "did you mean 'lid_mass_per_area'",
+                              "allowed keys in [shear_cell]"});
+  expectShearError(kShearScene, {"shear_cell.setle_time=1"},
+                   {"'shear_cell.setle_time'", "nearest allowed keys of [shear_cell]: settle_time"});
+}
+
+TEST(SceneShearCell, RangesAndGeometryAreChecked) {
+  // Largest diameter 3 mm: length >= 9 mm, width >= 6 mm (planes) or 9 mm (periodic), bed >= 6 mm.
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+      {{"shear_cell.length=8e-3"}, {"key 'shear_cell.length'", "value 0.008", "3 largest particle diameters = 0.009", "3 cells"}},
+      {{"shear_cell.length=0"}, {"key 'shear_cell.length'", "> 0 m"}},
+      {{"shear_cell.width=5e-3"}, {"key 'shear_cell.width'", "2 largest particle diameters = 0.006 m", "\"planes\""}},
+      {{"shear_cell.width=8e-3", "shear_cell.side_walls=\"periodic\""},
+       {"key 'shear_cell.width'", "3 largest particle diameters = 0.009", "\"periodic\"", "3 cells"}},
+      {{"shear_cell.bed_height=5e-3"}, {"key 'shear_cell.bed_height'", "2 largest particle diameters = 0.006 m"}},
+      {{"shear_cell.side_walls=\"open\""}, {"key 'shear_cell.side_walls'", "\"planes\" | \"periodic\""}},
+      {{"shear_cell.initial=\"segregated\""}, {"key 'shear_cell.initial'", "\"layered\" | \"mixed\""}},
+      {{"shear_cell.lid_mass_per_area=-1"}, {"key 'shear_cell.lid_mass_per_area'", ">= 0 kg/m^2"}},
+      {{"shear_cell.lid_pressure=-1"}, {"key 'shear_cell.lid_pressure'", ">= 0 Pa"}},
+      {{"shear_cell.lid_damping=-1"}, {"key 'shear_cell.lid_damping'", ">= 0 1/s"}},
+      {{"shear_cell.load_ramp=-1"}, {"key 'shear_cell.load_ramp'", ">= 0 s"}},
+      {{"shear_cell.settle_time=-1"}, {"key 'shear_cell.settle_time'", ">= 0 s"}},
+      {{"shear_cell.mold_coverage=0.95"}, {"key 'shear_cell.mold_coverage'", "in (0, 0.9]"}},
+      {{"shear_cell.mold_coverage=0"}, {"key 'shear_cell.mold_coverage'", "in (0, 0.9]"}},
+      {{"shear_cell.profile_bins=10001"}, {"key 'shear_cell.profile_bins'", "[0, 10000]"}},
+      {{"shear_cell.profile_bins=1.5"}, {"key 'shear_cell.profile_bins'", "an integer"}},
+      {{"shear_cell.segregation_cells=-1"}, {"key 'shear_cell.segregation_cells'", "[0, 100000]"}},
+      {{"shear_cell.until_stationary=1"}, {"key 'shear_cell.until_stationary'", "true or false"}},
+      {{"species.0.fraction=0.5", "species.1.fraction=0.75"}, {"key 'species.1.fraction'", "sum to 1.25"}},
+  };
+  for (const auto& [ovs, parts] : cases) {
+    SCOPED_TRACE(ovs.front());
+    expectShearError(kShearScene, ovs, parts);
+  }
+  // The limits themselves are allowed.
+  EXPECT_NO_THROW(dem::parseScene(kShearScene, "shear.toml",
+                                  {"shear_cell.length=9e-3", "shear_cell.width=6e-3", "shear_cell.bed_height=6e-3"}));
+  EXPECT_NO_THROW(dem::parseScene(kShearScene, "shear.toml",
+                                  {"shear_cell.width=9e-3", "shear_cell.side_walls=\"periodic\""}));
+  // 1 or 2 species.
+  const std::string third = "[[species]]\nname = \"third\"\nradius = 1e-3\ndensity = 2500\nyoungs_modulus = 1e8\n"
+                            "poisson_ratio = 0.3\nfriction = 0.3\nfraction = 0.1\n";
+  expectShearError(std::string(kShearScene) + third, {}, {"key 'species'", "kind = \"shear_cell\" needs 1 or 2 species"});
+  // One species with the default fraction 1 is a valid shear cell.
+  std::string one = kShearScene;
+  const auto s1 = one.find("[[species]]\nname = \"small\"");
+  one.erase(s1, one.find("[wall]") - s1);
+  const dem::Scene s = dem::parseScene(withoutLine(one, "fraction = 0.4"), "shear.toml");
+  EXPECT_EQ(s.species.size(), 1u);
+  EXPECT_EQ(s.species[0].fraction, 1.0);
 }
