@@ -4,6 +4,7 @@
 #include "drivers/box.hpp"
 #include "drivers/common.hpp"
 #include "drivers/impact.hpp"
+#include "drivers/shear_cell.hpp"
 #include "drivers/tumbler.hpp"
 
 namespace dem {
@@ -13,6 +14,7 @@ template <class Exec, class Model>
 void runWith(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   if (scene.kind == SceneKind::Impact) runImpact<Exec, Model>(scene, su, opt);
   else if (scene.kind == SceneKind::Box) runBox<Exec, Model>(scene, su, opt);
+  else if (scene.kind == SceneKind::ShearCell) runShearCell<Exec, Model>(scene, su, opt);
   else runTumbler<Exec, Model>(scene, su, opt);
 }
 
