@@ -17,4 +17,11 @@ if(Python3_Interpreter_FOUND)
                    --dem $<TARGET_FILE:dem> --figure $<TARGET_FILE:dem_figure>
                    --runs ${CMAKE_CURRENT_BINARY_DIR}/science_quick --out ${CMAKE_CURRENT_BINARY_DIR}/science_quick/results)
   set_tests_properties(science.tumbler_study_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 900)
+  # The shear-cell study in quick mode (bench/science/shear_study.py): every case 0.05 s of shearing; fails
+  # when a run fails, a pair is missing from the table or a figure is missing.
+  add_test(NAME science.shear_study_quick
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/science/shear_study.py --quick --fresh
+                   --dem $<TARGET_FILE:dem> --figure $<TARGET_FILE:dem_figure>
+                   --runs ${CMAKE_CURRENT_BINARY_DIR}/shear_quick --out ${CMAKE_CURRENT_BINARY_DIR}/shear_quick/results)
+  set_tests_properties(science.shear_study_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 900)
 endif()
