@@ -149,6 +149,8 @@ struct ShearCellSpec {
   double lid_damping = 0;            ///< damping rate gamma of the lid's vertical motion: F = -gamma M V_y [1/s]
   double load_ramp = 0;              ///< the lid load (weight + pressure) rises linearly from 0 over this time [s]
   double settle_time = 0;            ///< time under load before the lid starts moving streamwise [s]
+  double speed_ramp = 0;             ///< the lid speed rises linearly from 0 to U over this time after settle_time [s]
+  double approach_speed = 0.02;      ///< while settling the lid is lowered at most this fast [m/s] (0 = dropped freely)
   double mold_radius = 0;            ///< radius of the floor and lid beads [m] (0 = the largest species radius)
   double mold_coverage = 0.5;        ///< projected area fraction of floor and lid covered by beads [-]
   int profile_bins = 0;              ///< height bins of the profiles (0 = one per largest particle diameter)

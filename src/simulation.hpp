@@ -47,6 +47,7 @@ struct GuardError : std::runtime_error {
 /// fixed floor and into the lid, the planes that back them, and the lid's equation of motion. The
 /// lid moves streamwise (+x) at `lid_speed` from `shear_start` on and is free along y:
 ///   M dV/dt = F_y - r(t) W - gamma M V,   r(t) = min(1, t / load_ramp)  (1 when load_ramp = 0),
+/// V >= -approach_speed until the bed carries the full load (the lid is lowered, not dropped),
 /// F_y the particles' force on the lid (its beads and its plane), W = M g + P A its full load
 /// (weight plus the applied pressure), integrated by velocity Verlet with the particles.
 struct BodyParams {
@@ -60,6 +61,11 @@ struct BodyParams {
   double load_ramp = 0;       ///< [s]
   double lid_speed = 0;       ///< U [m/s]
   double shear_start = 0;     ///< time the lid starts moving streamwise [s]
+  double speed_ramp = 0;      ///< the streamwise speed rises linearly from 0 to U over this time [s]
+  /// Until it has landed the lid is lowered, not dropped: its downward speed is capped at this
+  /// (0 = no cap), as a ring is set down on the bed. Landed: the particles carry its full load
+  /// (F_y >= W once the load ramp is over); from then on it is free.
+  double approach_speed = 0;
   bool any() const { return motion.any(); }
 };
 
@@ -68,6 +74,8 @@ struct BodyState {
   double lid_height = 0;          ///< the lid plane's y [m] (NaN without a lid plane)
   double lid_vx = 0, lid_vy = 0;  ///< [m/s]
   double lid_load = 0;            ///< the load r(t) W acting now [N]
+  bool landed = false;            ///< the particles have carried the lid's full load (approach over)
+  double landed_time = -1;        ///< when [s] (-1: not yet)
   double force_lid[3] = {0, 0, 0};    ///< force of the particles on the lid [N]
   double force_fixed[3] = {0, 0, 0};  ///< force of the particles on the fixed body (floor) [N]
   double force_side[2][3] = {};       ///< force of the particles on each side wall [N]
@@ -163,6 +171,7 @@ class Simulation {
     const bool rec = record_walls_ || has_bodies_;
     if (has_bodies_) {
       lid_vy_ += 0.5 * prm_.dt * lid_ay_;
+      capLidApproach(time_);
       setLidVelocity(time_);
       kickDriftBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion);
     } else {
@@ -174,6 +183,7 @@ class Simulation {
     if (has_bodies_) {
       updateBodies(time_ + prm_.dt);
       lid_vy_ += 0.5 * prm_.dt * lid_ay_;
+      capLidApproach(time_);
       setLidVelocity(time_);
       kickBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion);
     } else {
@@ -398,7 +408,8 @@ class Simulation {
   /// the motion the kernels read and onto the lid's plane.
   void setLidVelocity(double t) {
     BodyParams& b = prm_.bodies;
-    const double vx = t >= b.shear_start ? b.lid_speed : 0.0;
+    const double ramp = b.speed_ramp > 0 ? std::min(1.0, (t - b.shear_start) / b.speed_ramp) : 1.0;
+    const double vx = t >= b.shear_start ? b.lid_speed * ramp : 0.0;
     b.motion.lid_v[0] = real(vx);
     b.motion.lid_v[1] = real(lid_vy_);
     b.motion.lid_v[2] = real(0);
@@ -412,22 +423,31 @@ class Simulation {
     body_state_.lid_vy = lid_vy_;
   }
 
+  void capLidApproach(double t) {
+    const BodyParams& b = prm_.bodies;
+    (void)t;
+    if (b.approach_speed > 0 && !body_state_.landed && lid_vy_ < -b.approach_speed) lid_vy_ = -b.approach_speed;
+  }
+
   /// The lid's integration state and the last body loads, for checkpoints (bitwise restarts).
   std::vector<double> packBodies() const {
     const BodyState& st = body_state_;
-    std::vector<double> v = {lid_vy_, lid_ay_, st.lid_height, st.lid_vx, st.lid_vy, st.lid_load};
+    std::vector<double> v = {lid_vy_, lid_ay_, st.lid_height, st.lid_vx, st.lid_vy, st.lid_load, st.landed ? 1.0 : 0.0,
+                             st.landed_time};
     for (int d = 0; d < 3; ++d) v.insert(v.end(), {st.force_lid[d], st.force_fixed[d], st.force_side[0][d], st.force_side[1][d]});
     return v;
   }
   void unpackBodies(const std::vector<double>& v) {
-    if (v.size() != 18) throw std::runtime_error("checkpoint bodies/lid has the wrong size");
+    if (v.size() != 20) throw std::runtime_error("checkpoint bodies/lid has the wrong size");
     BodyState& st = body_state_;
     lid_vy_ = v[0]; lid_ay_ = v[1]; st.lid_height = v[2]; st.lid_vx = v[3]; st.lid_vy = v[4]; st.lid_load = v[5];
+    st.landed = v[6] != 0.0;
+    st.landed_time = v[7];
     for (int d = 0; d < 3; ++d) {
-      st.force_lid[d] = v[size_t(6 + 4 * d)];
-      st.force_fixed[d] = v[size_t(7 + 4 * d)];
-      st.force_side[0][d] = v[size_t(8 + 4 * d)];
-      st.force_side[1][d] = v[size_t(9 + 4 * d)];
+      st.force_lid[d] = v[size_t(8 + 4 * d)];
+      st.force_fixed[d] = v[size_t(9 + 4 * d)];
+      st.force_side[0][d] = v[size_t(10 + 4 * d)];
+      st.force_side[1][d] = v[size_t(11 + 4 * d)];
     }
   }
 
@@ -447,6 +467,10 @@ class Simulation {
     const double ramp = b.load_ramp > 0 ? std::min(1.0, t / b.load_ramp) : 1.0;
     st.lid_load = ramp * b.lid_load;
     st.lid_height = b.lid_plane >= 0 ? walls_.planes[b.lid_plane].point[1] : std::nan("");
+    if (!st.landed && ramp >= 1.0 && b.lid_load > 0 && st.force_lid[1] >= b.lid_load) {
+      st.landed = true;
+      st.landed_time = t;
+    }
     if (b.lid_mass > 0) lid_ay_ = (st.force_lid[1] - st.lid_load) / b.lid_mass - b.lid_damping * lid_vy_;
   }
 

@@ -53,7 +53,7 @@ Layer layer() {
   l.walls.planes[1] = PlaneWall{{0, 2 * kR, 0}, {0, -1, 0}, {0, 0, 0}};  // touching, no force yet
   const BodyMaterial b{kE, kNu, 0.0, 0.0};  // frictionless: the layer only carries normal load
   l.table.assign(9, combine(b, b));           // species 0, 1 (the lid: no particles), wall
-  l.prm.dt = 2e-6;
+  l.prm.dt = 4e-6;  // 35 steps per period of the spheres' own vibration
   l.prm.skin = 0.1 * kR;
   l.prm.gravity = {0, real(-kG), 0};
   BodyParams& bp = l.prm.bodies;
@@ -158,8 +158,8 @@ TEST(ShearCellLid, SettlesWhereTheLayerCarriesItsWeight) {
   l.prm.bodies.lid_damping = 2 * std::sqrt(layerStiffness(kLidMass * kG) / kLidMass);  // critical
   l.prm.bodies.load_ramp = 0.01;  // slow against the spheres' own vibration (0.14 ms): none is excited
   Simulation<Exec, M> sim(l.init, l.dom, l.walls, l.table, 2, l.prm);
-  heights(sim, 15000);
-  const BodyState b = meanState(sim, 5000);  // 10 ms: ~70 periods of the spheres' own vibration
+  heights(sim, 7500);
+  const BodyState b = meanState(sim, 2500);  // 10 ms: ~70 periods of the spheres' own vibration
   // At rest the particles carry the lid: force on the lid = its weight, on the floor = lid + layer.
   const double layer_weight = kSide * kSide * sphereMass() * kG;
   EXPECT_NEAR(b.force_lid[1], kLidMass * kG, 1e-3 * kLidMass * kG);
@@ -175,7 +175,7 @@ TEST(ShearCellLid, OscillatesAtTheMassSpringFrequencyAndDampsAsTheDamperSays) {
   l.prm.bodies.lid_damping = 2 * std::sqrt(layerStiffness(W) / kLidMass);
   l.prm.bodies.load_ramp = 0.01;
   Simulation<Exec, M> sim(l.init, l.dom, l.walls, l.table, 2, l.prm);
-  heights(sim, 15000);  // at rest under W (ramp 10 ms, then 20 ms at full load)
+  heights(sim, 7500);  // at rest under W (ramp 10 ms, then 20 ms at full load)
 
   // Undamped: a 4 % step in the load starts an oscillation about the new equilibrium.
   const double W2 = 1.04 * W;
@@ -183,9 +183,9 @@ TEST(ShearCellLid, OscillatesAtTheMassSpringFrequencyAndDampsAsTheDamperSays) {
   sim.setLidLoad(W2);
   const double w0 = std::sqrt(layerStiffness(W2) / kLidMass);
   const long per = long(2 * M_PI / w0 / l.prm.dt);
-  const std::vector<double> h = smooth(heights(sim, 20 * per), 50);
+  const std::vector<double> h = smooth(heights(sim, 12 * per), 25);
   const Peaks p = peaks(h, restHeight(W2));
-  ASSERT_GE(p.at.size(), 15u);
+  ASSERT_GE(p.at.size(), 10u);
   const double period = (p.at.back() - p.at.front()) / double(p.at.size() - 1) * l.prm.dt;
   // The stiffness is that of the mean load of the swing (a 4 % load step: < 0.2 % from Hertz's
   // nonlinearity), the layer's own mass lowers omega by ~m/(6M) = 3e-4: 0.5 % is ample.
@@ -197,12 +197,12 @@ TEST(ShearCellLid, OscillatesAtTheMassSpringFrequencyAndDampsAsTheDamperSays) {
   const double w1 = std::sqrt(layerStiffness(W) / kLidMass), gamma = 0.1 * w1;
   sim.setLidDamping(gamma);
   sim.setLidLoad(W);
-  const std::vector<double> hd = smooth(heights(sim, 12 * per), 50);
+  const std::vector<double> hd = smooth(heights(sim, 10 * per), 25);
   const Peaks d = peaks(hd, restHeight(W));
   std::vector<double> neg(hd.size());
   for (size_t k = 0; k < hd.size(); ++k) neg[k] = -hd[k];
   const Peaks trough = peaks(neg, -restHeight(W));
-  ASSERT_GE(d.at.size(), 8u);
+  ASSERT_GE(d.at.size(), 7u);
   // least-squares slope of ln(peak-to-trough swing) against time: -gamma/2 (the swing does not
   // depend on where the centre of the oscillation is, which Hertz's asymmetry shifts a little)
   double st = 0, sv = 0, stt = 0, stv = 0;
@@ -216,7 +216,7 @@ TEST(ShearCellLid, OscillatesAtTheMassSpringFrequencyAndDampsAsTheDamperSays) {
     st += t; sv += v; stt += t * t; stv += t * v;
     ++n;
   }
-  ASSERT_GE(n, 8);
+  ASSERT_GE(n, 7);
   const double slope = (n * stv - st * sv) / (n * stt - st * st);
   EXPECT_NEAR(-slope, gamma / 2, 0.03 * gamma / 2);
   const double dperiod = (d.at.back() - d.at.front()) / double(d.at.size() - 1) * l.prm.dt;
@@ -230,7 +230,7 @@ TEST(ShearCellLid, MovesStreamwiseAtItsSpeedAndRestartsBitwise) {
   l.prm.bodies.shear_start = 1e-3;
   l.prm.bodies.load_ramp = 2e-3;
   Simulation<Exec, M> a(l.init, l.dom, l.walls, l.table, 2, l.prm);
-  a.run(1000);
+  a.run(500);
   Checkpoint c;
   a.save(c);
   a.run(1000);

@@ -27,8 +27,8 @@ std::string cellText(const std::string& extra_shear = "", const std::string& ext
   return R"(kind = "shear_cell"
 [run]
 dt_fraction = 0.25
-duration = 0.3
-series_interval = 0.01
+duration = 0.15
+series_interval = 0.005
 max_impact_speed = 0.5
 )" + extra_run + R"(
 [[species]]
@@ -55,7 +55,8 @@ bed_height = 0.004
 lid_mass_per_area = 149.0
 lid_damping = 20.0
 load_ramp = 0.05
-settle_time = 0.3
+settle_time = 0.2
+approach_speed = 0.05
 )" + extra_shear;
 }
 
@@ -125,7 +126,8 @@ nlohmann::json runCell(const std::string& name, const std::string& text) {
 }
 
 TEST(ShearCellScene, LidAtRestIsCarriedByTheBedToOnePercent) {
-  // No shearing: 0.3 s settling (load ramp 0.05 s) then 0.3 s at rest; the last half averaged.
+  // No shearing: 0.2 s settling (load ramp 0.05 s, the lid lowered at 0.05 m/s onto the bed: landed
+  // by ~0.12 s) then 0.15 s at rest; the last half averaged.
   const nlohmann::json j = runCell("rest", cellScene("", 0.0));
   ASSERT_TRUE(j.contains("asymptotic")) << j.dump(1);
   const double area = j["area_m2"], bed_weight = double(j["bed_mass_kg"]) * 9.81, lid = j["lid"]["load_N"];
@@ -147,7 +149,10 @@ TEST(ShearCellScene, SteadyShearStressIsTheSameAtLidAndFloor) {
   EXPECT_GT(lid, 0.1 * normal);
   EXPECT_LT(lid, 1.0 * normal);
   // Momentum balance: the two agree within their uncertainty.
-  EXPECT_NEAR(lid, floor, std::max(2 * se, 1e-3 * lid)) << "se " << se;
+  EXPECT_NEAR(lid, floor, 2 * se) << "se " << se;
+  // and closer: both are exact time averages, so they differ only by the change of the bed's
+  // momentum over the window, ~1e-3 of the stress here; a lost load (a plane, a bead) is far more.
+  EXPECT_NEAR(lid, floor, 0.03 * lid);
   EXPECT_DOUBLE_EQ(double(j["lid"]["speed_m_s"]), 0.05);
 }
 

@@ -168,7 +168,6 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
   std::string stopped_because = until ? "max_duration" : "duration";
   Progress prog(cap, opt.progress_seconds, opt.quiet);
   if (!opt.quiet) {
-    for (const auto& note : su.notes) std::fprintf(stderr, "[dem] %s\n", note.c_str());
     std::fprintf(stderr,
                  "[dem] shear cell: %d bed particles, dt = %.3g s (%.2f of Rayleigh), %ld steps (%ld settling), lid %.4g m/s "
                  "under %.4g Pa, %s, %s\n",
@@ -195,6 +194,9 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
         last_snap_time = sim.time();
       }
     }
+    if (s == settle && sc.lid_speed > 0 && !sim.bodyState().landed && !opt.quiet)
+      std::fprintf(stderr, "[dem] warning: shearing starts at t = %.4g s but the lid has not landed yet (the bed does not "
+                   "carry its full load): raise shear_cell.settle_time or shear_cell.approach_speed\n", sim.time());
     loop.afterStep(s);
     char extra[128];
     std::snprintf(extra, sizeof extra, "lid %.4g mm  IS %.3f", 1e3 * sim.bodyState().lid_height, last_is);
@@ -251,7 +253,8 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
   j["neighbour_rebuilds"] = sim.rebuilds();
   j["lid"] = {{"speed_m_s", lay.lid_speed}, {"mass_kg", lay.lid_mass}, {"load_N", lay.lid_load},
               {"load_Pa", lay.lid_load / lay.area}, {"initial_height_m", lay.lid_height0},
-              {"final_height_m", sim.bodyState().lid_height}, {"predicted_load_overlap", lay.load_overlap}};
+              {"final_height_m", sim.bodyState().lid_height}, {"predicted_load_overlap", lay.load_overlap},
+              {"landed", sim.bodyState().landed}, {"landed_time_s", sim.bodyState().landed_time}};
   j["area_m2"] = lay.area;
   j["bed_mass_kg"] = lay.bed_mass;
   j["stopped_because"] = stopped_because;

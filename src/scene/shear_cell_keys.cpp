@@ -14,7 +14,7 @@ namespace dem::scene_detail {
 const Keys kShearCellKeys = {"length",       "width",         "side_walls",       "bed_height",
                              "initial",      "lid_speed",     "rps",              "mean_radius",
                              "lid_mass_per_area", "lid_pressure", "lid_damping",  "load_ramp",
-                             "settle_time",  "mold_radius",   "mold_coverage",    "profile_bins",
+                             "settle_time",  "speed_ramp",    "approach_speed",   "mold_radius",   "mold_coverage",    "profile_bins",
                              "segregation_cells", "until_stationary", "max_duration"};
 
 namespace {
@@ -76,6 +76,8 @@ void validateShearCell(Scene& s, const toml::table* t, const Reader& top, const 
   sc.lid_damping = r.real("lid_damping", kNonNegative, "1/s", 0.0);
   sc.load_ramp = r.real("load_ramp", kNonNegative, "s", 0.0);
   sc.settle_time = r.real("settle_time", kNonNegative, "s", 0.0);
+  sc.speed_ramp = r.real("speed_ramp", kNonNegative, "s", 0.0);
+  sc.approach_speed = r.real("approach_speed", kNonNegative, "m/s (0 = the lid is dropped freely)", sc.approach_speed);
   sc.mold_radius = r.real("mold_radius", kNonNegative, "m (0 = the largest species radius)", 0.0);
   sc.mold_coverage = r.real("mold_coverage", interval(0, true, 0.9, false), "(projected area fraction)",
                             sc.mold_coverage);

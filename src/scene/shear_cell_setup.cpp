@@ -46,12 +46,18 @@ struct Rng {
 };
 
 /// Random sequential adsorption of bead centres (x, z) on [0, L) x [zlo, zhi] (see the header).
-std::vector<std::array<double, 2>> moldPattern(const Scene& s, double rb, Rng& rng) {
+/// `clearance`: the bare strip along each side wall (no bead surface closer to it).
+std::vector<std::array<double, 2>> moldPattern(const Scene& s, double rb, double clearance, Rng& rng) {
   const ShearCellSpec& c = s.shear;
   const bool pz = c.side_walls == "periodic";
   const double L = c.length, W = c.width;
-  const double zlo = pz ? 0.0 : rb * (1 + kBeadSpacing), zhi = pz ? W : W - rb * (1 + kBeadSpacing);
-  const long target = long(std::llround(c.mold_coverage * L * W / (M_PI * rb * rb)));
+  const double zlo = pz ? 0.0 : rb * (1 + kBeadSpacing) + clearance, zhi = pz ? W : W - zlo;
+  if (!(zhi >= zlo))
+    throw SceneError(s.source + ": key 'shear_cell.width': value " + num(W) + " m is not allowed: the floor and lid "
+                     "beads (radius " + num(rb) + " m) with a bare strip of " + num(clearance) +
+                     " m along each side wall do not fit; widen the gap or lower shear_cell.mold_radius");
+  const double strip = pz ? W : zhi - zlo + 2 * rb;  // the width the beads may cover
+  const long target = std::max(1L, long(std::llround(c.mold_coverage * L * strip / (M_PI * rb * rb))));
   const double dmin = 2 * rb * (1 + kBeadSpacing);
   const int gx = std::max(1, int(L / dmin)), gz = std::max(1, int(W / dmin));
   std::vector<std::vector<int>> grid(size_t(gx) * size_t(gz));
@@ -259,10 +265,15 @@ void setupShearCell(const Scene& s, SceneSetup& out) {
   double rho_b = 0;
   for (const auto& sp : s.species) rho_b = std::max(rho_b, sp.density);
   Rng floor_rng(s.run.seed * 0x100000001B3ull + 101), lid_rng(s.run.seed * 0x100000001B3ull + 202);
-  const auto floor_beads = moldPattern(s, rb, floor_rng);
+  // Along a side wall the beads leave a bare strip of 1.1 smallest diameters: a bead closer to the
+  // wall than a particle's diameter makes a wedge with it in which the moving lid locks a particle
+  // against the wall (measured: the contact overlap then grows with the lid's travel, whatever the
+  // stiffness, until the guard stops the run).
+  const double clearance = pz ? 0.0 : 1.1 * 2 * rmin;
+  const auto floor_beads = moldPattern(s, rb, clearance, floor_rng);
   for (const auto& p : floor_beads) addParticle(st, p[0], bead_y, p[1], rb, rho_b, lay.floor_species);
   lay.lid_height0 = y_top + gap + 2 * bead_y;
-  const auto lid_beads = moldPattern(s, rb, lid_rng);
+  const auto lid_beads = moldPattern(s, rb, clearance, lid_rng);
   for (const auto& p : lid_beads) addParticle(st, p[0], lay.lid_height0 - bead_y, p[1], rb, rho_b, lay.lid_species);
   lay.n_floor_beads = int(floor_beads.size());
   lay.n_lid_beads = int(lid_beads.size());
@@ -358,6 +369,8 @@ void finishShearCell(const Scene& s, SceneSetup& out) {
   b.load_ramp = c.load_ramp;
   b.lid_speed = c.lid_speed;
   b.shear_start = c.settle_time;
+  b.speed_ramp = c.speed_ramp;
+  b.approach_speed = c.approach_speed;
 }
 
 }  // namespace dem

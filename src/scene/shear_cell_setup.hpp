@@ -8,9 +8,11 @@
 //
 // Mold step (the source's "steel beads affixed in a random pattern", sec. 7.3): random sequential
 // adsorption of bead centres on the x-z rectangle (periodic along x, and along z when the side
-// walls are periodic; a bead keeps 1e-3 r_b from a side wall), each new bead at least 2 r_b (1 +
-// 1e-3) from every placed one, until the projected coverage N pi r_b^2 / (L W) reaches
-// mold_coverage (<= 0.5: RSA jams near 0.547) or 2000 tries per bead fail (refused). Floor beads
+// walls are periodic; with side walls, a bare strip of 1.1 smallest particle diameters along each
+// wall: a bead nearer the wall makes a wedge that locks a particle against it as the lid moves),
+// each new bead at least 2 r_b (1 + 1e-3) from every placed one, until the projected coverage
+// N pi r_b^2 / (L x the strip the beads may cover) reaches mold_coverage (<= 0.5: RSA jams near
+// 0.547) or 2000 tries per bead fail (refused). Floor beads
 // rest on the floor plane y = 0 (centres at r_b (1 + 1e-4): tangent, no force between bead and
 // plane); lid beads hang under the lid plane the same way. The planes make the bodies tight: a
 // particle small enough to pass between beads meets the plane (its load counts for the body).
