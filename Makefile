@@ -43,10 +43,12 @@ asan: setup
 	DEM_ASAN_JOBS=$(JOBS) scripts/asan.sh -j $(JOBS)
 
 # The suite with DEM_PRECISION=float (forces, velocities, history in float; positions double).
+# The studies' smoke tests (science.*) drive the binary through Python and need dem_figure: they
+# run in the OpenMP and Serial suites; here only the physics and behaviour tests.
 test-float: setup
 	@cmake --preset float -DDEM_ENABLE_BENCH=OFF >/dev/null
 	@cmake --build --preset float --target dem dem_tests -j $(JOBS)
-	cd build/float && OMP_PROC_BIND=false ctest --output-on-failure -j $(JOBS)
+	cd build/float && OMP_PROC_BIND=false ctest --output-on-failure -j $(JOBS) -E '^science\.'
 
 clean:
 	rm -rf build

@@ -1,12 +1,44 @@
 // Internal to the scene parser: the per-kind validators that live outside src/scene.cpp, and the
 // checks they share with it. Keys and rules are documented in docs/scene-format.md.
 #pragma once
+#include <cstddef>
+#include <optional>
 #include <string>
+#include <utility>
+
+#include <toml++/toml.h>
 
 #include "scene.hpp"
 #include "scene/reader.hpp"
 
 namespace dem::scene_detail {
+
+/// The schema (src/scene/schema.cpp): the allowed keys of every table, used by the parser and --set.
+extern const Keys kTopKeys;
+extern const Keys kRunKeys;
+extern const Keys kSpeciesKeys;
+extern const Keys kWallKeys;
+extern const Keys kModelKeys;
+extern const Keys kNormalModels;
+extern const Keys kTangentialModels;
+extern const Keys kCohesionEffects;
+extern const Keys kCapillaryKeys;
+extern const Keys kLubricationKeys;
+extern const Keys kVdwKeys;
+extern const Keys kCoulombKeys;
+extern const Keys kAdhesionKeys;
+extern const Keys kTumblerKeys;
+extern const Keys kImpactKeys;
+extern const Keys kBoxKeys;
+extern const Keys kInitialKeys;
+/// The allowed keys of table `table` (nullptr: not a table of the schema).
+const Keys* tableKeys(const std::string& table);
+
+/// Apply one "dotted.key=value" override (--set) to the document before validation; SceneError
+/// naming the key and the nearest allowed ones otherwise (src/scene/schema.cpp).
+void applyOverride(toml::table& root, const std::string& ov, const std::string& file);
+/// Position (1-based line, column) of the first byte that breaks UTF-8, or nullopt if valid.
+std::optional<std::pair<std::size_t, std::size_t>> badUtf8(const std::string& s);
 
 /// The keys of [shear_cell] (src/scene/shear_cell_keys.cpp); also the --set schema of that table.
 extern const Keys kShearCellKeys;
