@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "analysis/phase.hpp"
 #include "scene.hpp"
 #include "setup_scene.hpp"
 #include "test_util.hpp"
@@ -154,6 +155,24 @@ TEST(ShearCellScene, SteadyShearStressIsTheSameAtLidAndFloor) {
   // momentum over the window, ~1e-3 of the stress here; a lost load (a plane, a bead) is far more.
   EXPECT_NEAR(lid, floor, 0.03 * lid);
   EXPECT_DOUBLE_EQ(double(j["lid"]["speed_m_s"]), 0.05);
+}
+
+TEST(ShearCellScene, PhasePredictionUsesTheLidSpeedOverTheBedHeight) {
+  // scenes/li2005/shear_7.6c.toml: R 0.5/1.5 mm, theta 60/60, 0.18 rps on a 9.7 cm mean radius.
+  const Scene s = loadScene(std::string(DEM_TEST_DATA_DIR) + "/../../scenes/li2005/shear_7.6c.toml");
+  const auto r = phase::analyse(s);
+  ASSERT_EQ(r.size(), 1u);
+  const double U = 2 * M_PI * 0.097 * 0.18, H = s.shear.bed_height;
+  EXPECT_NEAR(r[0].shear_rate, U / H, 1e-12 * U / H);
+  // W/F_coll = 4 g / (3 lambda2 shear^2 R2): at ~6 1/s the weight governs (static diagram)
+  EXPECT_NEAR(r[0].weight_to_collision, 4 * 9.81 / (3 * 1.0 * (U / H) * (U / H) * 1.5e-3), 1e-9);
+  EXPECT_EQ(r[0].governing, phase::Diagram::Static);
+  // the source's point: the same beads are E by the dynamic (Co) diagram and M by the static one,
+  // so the shear rate decides (table 5 prints R1 = 19.3 for 7.6c; eq. 7.4 gives 18.7)
+  EXPECT_GT(r[0].dyn.r1, 10.0);
+  EXPECT_EQ(r[0].dyn.phase(), phase::Phase::E);
+  EXPECT_EQ(r[0].stat.phase(), phase::Phase::M);
+  EXPECT_EQ(r[0].predicted(), phase::Phase::M);
 }
 
 }  // namespace
