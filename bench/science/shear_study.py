@@ -7,11 +7,11 @@ ring to their asymptotic state, the change in IS compared with the phase predict
 Cases (scenes/li2005/shear_7.*.toml, one thread each, `--workers` at a time, the most important first:
 a cut-off session still leaves a table of what is done):
   7.6a, 7.6c          dry and wet at 0.18 rps (Co dominant), 3 s of shearing;
-  7.6e                wet at 0.02 rps (Bo_g dominant), 6 s (the source ran it 2 h instead of 1 h:
+  7.6e                wet at 0.02 rps (Bo_g dominant), 5 s (the source ran it 2 h instead of 1 h:
                       twice the time, ~1/4.5 of the strain);
-  7.6a-slow           our control: 7.6a at 0.02 rps, 6 s (the source compares 7.6e with the fast 7.6a);
-  7.4a-d              dry and the three wettings, 4 s;
-  7.4a-W2, 7.4c-W2    the second scale: twice the gap (shear_cell.width = 0.02 m, 10 large diameters), 4 s.
+  7.6a-slow           our control: 7.6a at 0.02 rps, 5 s (the source compares 7.6e with the fast 7.6a);
+  7.4a-d              dry and the three wettings, 3 s;
+  7.4a-W2, 7.4c-W2    the second scale: twice the gap (shear_cell.width = 0.02 m, 10 large diameters), 3 s.
 Pairs (dry -> wet): 7.4a->7.4b, 7.4a->7.4c, 7.4a->7.4d, 7.6a->7.6c, 7.6a->7.6e, 7.6a-slow->7.6e,
 7.4a-W2->7.4c-W2.
 
@@ -70,14 +70,14 @@ W2 = ["shear_cell.width=0.02"]
 CASES = {
     "7.6a": ("shear_7.6a.toml", [], 3.0, False),
     "7.6c": ("shear_7.6c.toml", [], 3.0, True),
-    "7.6e": ("shear_7.6e.toml", [], 6.0, True),
-    "7.6a-slow": ("shear_7.6a.toml", SLOW, 6.0, False),
-    "7.4a": ("shear_7.4a.toml", [], 4.0, False),
-    "7.4b": ("shear_7.4b.toml", [], 4.0, True),
-    "7.4c": ("shear_7.4c.toml", [], 4.0, True),
-    "7.4d": ("shear_7.4d.toml", [], 4.0, True),
-    "7.4a-W2": ("shear_7.4a.toml", W2, 4.0, False),
-    "7.4c-W2": ("shear_7.4c.toml", W2, 4.0, True),
+    "7.6e": ("shear_7.6e.toml", [], 5.0, True),
+    "7.6a-slow": ("shear_7.6a.toml", SLOW, 5.0, False),
+    "7.4a": ("shear_7.4a.toml", [], 3.0, False),
+    "7.4b": ("shear_7.4b.toml", [], 3.0, True),
+    "7.4c": ("shear_7.4c.toml", [], 3.0, True),
+    "7.4d": ("shear_7.4d.toml", [], 3.0, True),
+    "7.4a-W2": ("shear_7.4a.toml", W2, 3.0, False),
+    "7.4c-W2": ("shear_7.4c.toml", W2, 3.0, True),
 }
 QUICK = ["shear_cell.settle_time=0.05", "shear_cell.load_ramp=0.01", "shear_cell.approach_speed=0.05",
          "shear_cell.bed_height=0.008", "run.series_interval=0.002"]
@@ -239,7 +239,7 @@ def main():
     ap.add_argument("--out", default=None)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--duration", type=float, default=None,
-                    help="seconds of shearing for every case (default: per case, 3-6 s; quick 0.05)")
+                    help="seconds of shearing for every case (default: per case, 3-5 s; quick 0.05)")
     ap.add_argument("--only", default="", help="comma-separated cases (default: all)")
     ap.add_argument("--fresh", action="store_true", help="delete the runs directory first (no resuming)")
     a = ap.parse_args()
@@ -258,7 +258,7 @@ def main():
     t_start = time.time()
     print("# %s: %d cases (%s), %s of shearing, %d workers, runs in %s" % (
         time.strftime("%FT%TZ", time.gmtime()), len(cases), ", ".join(cases),
-        "%g s" % a.duration if a.duration else ("%g s" % QUICK_DURATION if a.quick else "3-6 s"), a.workers, runs),
+        "%g s" % a.duration if a.duration else ("%g s" % QUICK_DURATION if a.quick else "3-5 s"), a.workers, runs),
         flush=True)
     failed = []
     with cf.ThreadPoolExecutor(max_workers=a.workers) as ex:

@@ -198,13 +198,25 @@ void setupShearCell(const Scene& s, SceneSetup& out) {
       const Axis ax = axisSites(L, r, a, true), az = axisSites(W, r, a, pz);
       if (az.n < 1) throw SceneError(s.source + ": key 'shear_cell.width': the gap is narrower than a particle");
       const double q = 0.25 * (std::min(ax.step, a) - 2 * r);  // jitter bound (x, y)
+      // Face-centred cubic stacking of square layers: every other layer shifted by half a site in
+      // x and z into the hollows of the one below, at the height that keeps neighbours a apart.
+      // (A simple-cubic stack has square windows of 0.47 d: at size ratio 1/3 the small beads
+      // rained through the large layer while the loose pile settled, dry but not wet, so dry and
+      // wet beds started differently; the FCC windows between layers are 0.15 d.)
+      const bool shift_z = pz || az.n > 1;
+      const double hx = 0.5 * ax.step, hz = shift_z ? 0.5 * az.step : 0.0;
+      const double h = std::max(0.5 * a, std::sqrt(std::max(0.0, a * a - hx * hx - hz * hz)));
       long left = count[size_t(k)];
       for (int layer = 0; left > 0; ++layer) {
+        const bool odd = layer % 2 == 1;
         std::vector<std::array<double, 2>> sites;
+        const int nz = odd && shift_z && !pz ? az.n - 1 : az.n;
         for (int i = 0; i < ax.n; ++i)
-          for (int j = 0; j < az.n; ++j) sites.push_back({ax.first + i * ax.step, az.first + j * az.step});
+          for (int j = 0; j < nz; ++j)
+            sites.push_back({std::fmod(ax.first + i * ax.step + (odd ? hx : 0.0), L),
+                             std::fmod(az.first + j * az.step + (odd ? hz : 0.0), pz ? W : 2 * W)});
         rng.shuffle(sites);
-        const double y = y0 + r + q + layer * a;
+        const double y = y0 + r + q + layer * h;
         for (const auto& p : sites) {
           if (left == 0) break;
           const double jx = (2 * rng.uniform() - 1) * q, jy = (2 * rng.uniform() - 1) * q;

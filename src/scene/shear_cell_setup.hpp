@@ -19,8 +19,10 @@
 //
 // Bed: N_s = round(fraction_s 0.58 L W bed_height / (4/3 pi r_s^3)) particles of species s.
 // "layered": species by decreasing radius from the floor up (large at the bottom, as the source
-// loads its cell), each on a simple-cubic lattice of spacing >= 2 r_s (1.04), x and y jittered by
-// up to a quarter of the spare spacing, sites filled layer by layer in random order. "mixed": one
+// loads its cell), each on square layers of spacing >= 2 r_s (1.04) stacked face-centred cubic
+// (every other layer in the hollows of the one below: windows of 0.15 d, so small beads cannot rain
+// into the large layer while the pile settles), x and y jittered by up to a quarter of the spare
+// spacing, sites filled layer by layer in random order. The start is crystalline; shearing breaks it. "mixed": one
 // lattice of spacing (mean particle volume / 0.40)^(1/3), species a random permutation of the exact
 // counts, then pushed apart (relaxOverlaps). The lid starts 0.1 r_min above the highest particle,
 // at rest; the bed and the lid settle under gravity and the (ramped) load.
