@@ -13,6 +13,7 @@
 #include <string>
 
 #include "analysis/phase.hpp"
+#include "relax_overlaps.hpp"
 #include "scene.hpp"
 #include "setup_scene.hpp"
 #include "test_util.hpp"
@@ -85,6 +86,36 @@ TEST(ShearCellScene, SetUpPlacesBedBeadsAndLid) {
     EXPECT_GE(su.init.x[3 * i + 1] - su.init.radius[size_t(i)], l.floor_surface);
     EXPECT_LE(su.init.x[3 * i + 1] + su.init.radius[size_t(i)], l.lid_height0 - 2 * l.mold_radius);
   }
+}
+
+TEST(ShearCellScene, MixedStartIsPushedApartBetweenFloorAndLid) {
+  // Two species of size ratio 1/2, mixed: the lattice start is relaxed (relaxOverlaps) until no
+  // pair overlaps, and the bed lies between the floor beads' tops and the lid beads' bottoms.
+  std::string t = cellScene("initial = \"mixed\"\n", 0.05);
+  t.replace(t.find("fraction = 1.0"), 14, "fraction = 0.5");
+  t.replace(t.find("[wall]"), 6, R"([[species]]
+name = "small"
+radius = 0.5e-3
+density = 2500.0
+youngs_modulus = 1.0e7
+poisson_ratio = 0.25
+friction = 0.3
+yield_stress = 3.9e5
+fraction = 0.5
+[wall])");
+  const SceneSetup su = setupScene(parseScene(t, "cell.toml"));
+  const ShearLayout& l = su.shear;
+  int small = 0;
+  for (int i = 0; i < l.n_bed; ++i) {
+    small += su.init.species[size_t(i)] == 1;
+    EXPECT_GE(su.init.x[3 * i + 1] - su.init.radius[size_t(i)], l.floor_surface);
+    EXPECT_LE(su.init.x[3 * i + 1] + su.init.radius[size_t(i)], l.lid_height0 - 2 * l.mold_radius);
+  }
+  // equal volumes: 8 x as many small beads as large ones (within the rounding of the counts)
+  EXPECT_NEAR(double(small) / double(l.n_bed - small), 8.0, 0.3);
+  std::vector<double> bx(su.init.x.begin(), su.init.x.begin() + 3 * l.n_bed);
+  std::vector<double> br(su.init.radius.begin(), su.init.radius.begin() + l.n_bed);
+  EXPECT_LT(largestPairOverlap(bx, br, su.domain).fraction, 1e-9);
 }
 
 TEST(ShearCellScene, RefusesWhatCannotRunStably) {
