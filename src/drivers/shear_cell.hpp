@@ -67,7 +67,6 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
     if (scene.species[k].radius > scene.species[size_t(large)].radius) large = int(k);
   }
   const bool binary = scene.species.size() == 2 && small != large;
-  (void)large;
   const double dmax = 2 * rmax;
   const int bins = sc.profile_bins > 0 ? sc.profile_bins : 0;  // 0: one per large diameter (set per sample)
   const double is_cell = sc.segregation_cells > 0 ? sc.length / sc.segregation_cells : 3.0 * dmax;
