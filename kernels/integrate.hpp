@@ -38,36 +38,12 @@ void kick(const Particles<typename Exec::memory_space>& p, real dt) {
       });
 }
 
-/// kickDrift for a state with rigid bodies (BodyMotion): free particles as kickDrift; a body's
-/// particles take the body's velocity (0 for the fixed body, lid_v for the lid), no spin, and
-/// drift with it. Scenes without bodies use kickDrift and pay nothing for this branch.
+/// kickDrift (drift = true) or kick (drift = false) for a state with rigid bodies (BodyMotion):
+/// free particles as kickDrift / kick; a body's particles take the body's velocity (0 for the
+/// fixed body, lid_v for the lid) and no spin, and drift with it. Scenes without bodies use
+/// kickDrift and kick and pay nothing for this branch.
 template <class Exec>
-void kickDriftBodies(const Particles<typename Exec::memory_space>& p, real dt, const BodyMotion& bodies) {
-  const auto pt = p;
-  const real h = real(0.5) * dt;
-  const BodyMotion b = bodies;
-  Kokkos::parallel_for(
-      "dem::Integrate::kickDriftBodies", Kokkos::RangePolicy<Exec>(0, p.n), KOKKOS_LAMBDA(const index_t i) {
-        const int role = b.roleOf(pt.species(i));
-        if (role == kFree) {
-          const real im = real(1) / pt.mass(i), iI = real(1) / pt.inertia(i);
-          for (int k = 0; k < 3; ++k) {
-            pt.v(i, k) += h * pt.f(i, k) * im;
-            pt.w(i, k) += h * pt.t(i, k) * iI;
-          }
-        } else {
-          for (int k = 0; k < 3; ++k) {
-            pt.v(i, k) = role == kLidBody ? b.lid_v[k] : real(0);
-            pt.w(i, k) = real(0);
-          }
-        }
-        for (int k = 0; k < 3; ++k) pt.x(i, k) += double(dt) * double(pt.v(i, k));
-      });
-}
-
-/// kick for a state with rigid bodies: a body's particles take the body's (new) velocity.
-template <class Exec>
-void kickBodies(const Particles<typename Exec::memory_space>& p, real dt, const BodyMotion& bodies) {
+void kickBodies(const Particles<typename Exec::memory_space>& p, real dt, const BodyMotion& bodies, bool drift) {
   const auto pt = p;
   const real h = real(0.5) * dt;
   const BodyMotion b = bodies;
@@ -81,8 +57,13 @@ void kickBodies(const Particles<typename Exec::memory_space>& p, real dt, const 
             pt.w(i, k) += h * pt.t(i, k) * iI;
           }
         } else {
-          for (int k = 0; k < 3; ++k) pt.v(i, k) = role == kLidBody ? b.lid_v[k] : real(0);
+          for (int k = 0; k < 3; ++k) {
+            pt.v(i, k) = role == kLidBody ? b.lid_v[k] : real(0);
+            pt.w(i, k) = real(0);
+          }
         }
+        if (drift)
+          for (int k = 0; k < 3; ++k) pt.x(i, k) += double(dt) * double(pt.v(i, k));
       });
 }
 

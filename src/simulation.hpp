@@ -170,10 +170,8 @@ class Simulation {
   void step() {
     const bool rec = record_walls_ || has_bodies_;
     if (has_bodies_) {
-      lid_vy_ += 0.5 * prm_.dt * lid_ay_;
-      capLidApproach(time_);
-      setLidVelocity(time_);
-      kickDriftBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion);
+      halfKickLid();
+      kickBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion, /*drift=*/true);
     } else {
       kickDrift<Exec>(p_, real(prm_.dt));
     }
@@ -182,10 +180,8 @@ class Simulation {
     computeForces(rec);
     if (has_bodies_) {
       updateBodies(time_ + prm_.dt);
-      lid_vy_ += 0.5 * prm_.dt * lid_ay_;
-      capLidApproach(time_);
-      setLidVelocity(time_);
-      kickBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion);
+      halfKickLid();
+      kickBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion, /*drift=*/false);
     } else {
       kick<Exec>(p_, real(prm_.dt));
     }
@@ -423,10 +419,13 @@ class Simulation {
     body_state_.lid_vy = lid_vy_;
   }
 
-  void capLidApproach(double t) {
+  /// Half a velocity-Verlet kick of the lid's vertical velocity (capped while it is being lowered:
+  /// BodyParams::approach_speed), then its velocity at the step's start time onto the kernels.
+  void halfKickLid() {
     const BodyParams& b = prm_.bodies;
-    (void)t;
+    lid_vy_ += 0.5 * prm_.dt * lid_ay_;
     if (b.approach_speed > 0 && !body_state_.landed && lid_vy_ < -b.approach_speed) lid_vy_ = -b.approach_speed;
+    setLidVelocity(time_);
   }
 
   /// The lid's integration state and the last body loads, for checkpoints (bitwise restarts).

@@ -4,6 +4,8 @@
 // mask must keep out.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cairo.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -68,16 +70,7 @@ dem::ShearState layered(const dem::ShearCellGeometry& g, bool with_walls) {
 
 template <class F>
 std::string invalidArgumentOf(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw something other than std::invalid_argument: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "nothing thrown";
-  return "";
+  return dem::test::errorOf<std::invalid_argument>(f);
 }
 
 }  // namespace

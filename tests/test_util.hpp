@@ -13,19 +13,19 @@
 
 namespace dem::test {
 
-/// The message of the dem::SceneError that f() throws; a test failure when it throws anything else
-/// or nothing.
-template <class F>
+/// The message of the exception E (dem::SceneError unless named) that f() throws; a test failure
+/// when it throws anything else or nothing.
+template <class E = dem::SceneError, class F>
 std::string errorOf(F&& f) {
   try {
     f();
-  } catch (const dem::SceneError& e) {
+  } catch (const E& e) {
     return e.what();
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-SceneError: " << e.what();
+    ADD_FAILURE() << "threw something other than the expected exception: " << e.what();
     return "";
   }
-  ADD_FAILURE() << "no SceneError thrown";
+  ADD_FAILURE() << "the expected exception was not thrown";
   return "";
 }
 
