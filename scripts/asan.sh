@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # AddressSanitizer + UndefinedBehaviorSanitizer run of the whole test suite.
 #   1. configures the "asan" CMake preset (build/asan; g++ -fsanitize=address,undefined,
-#      RelWithDebInfo, no benchmarks) against the Kokkos prefix from scripts/setup.sh;
+#      -O1 -g1: line tables for the reports, half the compile time of -O2 -g; no benchmarks) against the Kokkos prefix from scripts/setup.sh;
 #   2. builds dem and dem_tests;
 #   3. runs ctest with leak detection on and every UBSan report fatal.
 # Usage: scripts/asan.sh [extra ctest args, e.g. -R Scene]
