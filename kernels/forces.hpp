@@ -7,6 +7,7 @@
 #include <Kokkos_Core.hpp>
 #include <type_traits>
 
+#include "dem/cohesion_set.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
 #include "dem/history_store.hpp"
@@ -166,19 +167,21 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlot(const P& pt, const Domain& dom, const 
   storeSlot(of, oti, otj, s, c.n, cf, ai, aj);
 }
 
-/// Adds the cohesion parts of slot s to the outputs of the fast pass (a slot with no cohesive
-/// force is left untouched, bit for bit).
-template <class P, class Model, class IV, class H, class FV>
-KOKKOS_FORCEINLINE_FUNCTION void pairSlotCohesion(const P& pt, const Domain& dom, const Model& model, real dt,
-                                                  const IV& first, const IV& second, const H& h, const FV& of,
+/// Adds the named cohesive effects of slot s to its outputs (a slot with no cohesive force is
+/// left untouched, bit for bit). `h` is the cohesion history store: read and written only when a
+/// named effect keeps a history (it is not allocated otherwise).
+template <class P, class IV, class CH, class FV>
+KOKKOS_FORCEINLINE_FUNCTION void pairSlotCohesion(const P& pt, const Domain& dom, const CohesionSet& coh, real dt,
+                                                  const IV& first, const IV& second, const CH& h, const FV& of,
                                                   const FV& oti, const FV& otj, index_t s) {
   const index_t i = first(s), j = second(s);
   real ai, aj;
   const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
-  typename Model::History hs = h.load(s);
-  const ContactForce g =
-      model.evaluateCohesion(PairInfo{pt.species(i), pt.species(j), pt.radius(i), pt.radius(j)}, c, hs);
-  if constexpr (!std::is_empty_v<typename Model::cohesion_list::History>) h.store(s, hs);
+  const bool keep = coh.keepsHistory();
+  typename CohesionSet::History hs{};
+  if (keep) hs = h.load(s);
+  const ContactForce g = coh.force(PairInfo{pt.species(i), pt.species(j), pt.radius(i), pt.radius(j)}, c, hs);
+  if (keep) h.store(s, hs);
   if (g.Fn == real(0) && g.Ft.x == real(0) && g.Ft.y == real(0) && g.Ft.z == real(0)) return;
   const Vec3 nxG = cross(c.n, g.Ft);
   store3(of, s, load3(of, s) + (g.Ft - g.Fn * c.n));
@@ -186,16 +189,22 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlotCohesion(const P& pt, const Domain& dom
   store3(otj, s, load3(otj, s) + aj * nxG);
 }
 
+template <class MemSpace>
+using CohesionHistory = HistoryStore<typename CohesionSet::History, MemSpace>;
+
 /// Which form of the laws the pair pass uses: Auto = the branch-free form where the model has one.
 enum class PairPath { Auto, Reference };
 
-/// Pass 1: per-slot forces and history update.
+/// Pass 1: per-slot forces and history update: the (normal, tangential) model, then the named
+/// cohesive effects of `coh` (none by default) with their history `coh_hist`.
 template <class Exec, class Model, PairPath Path = PairPath::Auto>
 void pairForces(const Particles<typename Exec::memory_space>& p,
                 const ContactList<typename Exec::memory_space>& cl, const Domain& dom,
                 const MaterialTable<typename Exec::memory_space>& mat, const Model& model, real dt,
                 const HistoryStore<typename Model::History, typename Exec::memory_space>& hist,
-                const SlotForces<typename Exec::memory_space>& out) {
+                const SlotForces<typename Exec::memory_space>& out, const CohesionSet& coh = CohesionSet{},
+                const CohesionHistory<typename Exec::memory_space>& coh_hist = {}) {
+  static_assert(Model::is_dry, "pairForces: the cohesive effects come as a CohesionSet, not in the Model type");
   const auto first = cl.first;
   const auto second = cl.second;
   const auto pt = p;
@@ -208,6 +217,9 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
   const index_t n_slots = cl.n_slots;
   const index_t n_chunks = (n_slots + pair_chunk - 1) / pair_chunk;
   const PairImage image(dom);
+  const bool cohesive = coh.any();
+  const CohesionSet cs = coh;
+  const auto ch = coh_hist;
   Kokkos::parallel_for(
       "dem::Forces::pairs", Kokkos::RangePolicy<Exec>(0, n_chunks), KOKKOS_LAMBDA(const index_t chunk) {
         const index_t b = chunk * pair_chunk;
@@ -220,7 +232,7 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
           // (references into its locals would otherwise become per-lane arrays). Slots where a
           // law gave up (extreme magnitudes, far periodic images: never in a sane run) are
           // re-evaluated by the reference laws from their untouched history, in slot order; the
-          // cohesion parts of a wet model (table look-ups, branches) follow per slot, scalar.
+          // named cohesive effects (table look-ups, branches) follow per slot, scalar.
           const real dt_l = dt;
           const PairImage img = image;
           const Model model_l = model;
@@ -228,14 +240,16 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
           DEM_SIMD
           for (index_t s = b; s < e; ++s)
             failed[s - b] = pairSlotFast(pt, img, mt, model_l, dt_l, first, second, h, of, oti, otj, s);
-          for (index_t s = b; s < e; ++s) {
+          for (index_t s = b; s < e; ++s)
             if (failed[s - b] != real(0)) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
-            else if constexpr (!Model::is_dry) pairSlotCohesion(pt, dom, model, dt, first, second, h, of, oti, otj, s);
-          }
         } else {
           DEM_SIMD
           for (index_t s = b; s < e; ++s) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
         }
+#if !defined(DEM_DRY_ONLY)
+        if (cohesive)
+          for (index_t s = b; s < e; ++s) pairSlotCohesion(pt, dom, cs, dt, first, second, ch, of, oti, otj, s);
+#endif
       });
 }
 
@@ -272,7 +286,8 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
                   const Vec3 gravity, real dt,
                   const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
                   const Kokkos::View<real**, typename Exec::memory_space>& wall_load = {},
-                  const bool record_walls = false) {
+                  const bool record_walls = false, const CohesionSet& coh = CohesionSet{},
+                  const Kokkos::View<typename CohesionSet::History**, typename Exec::memory_space>& coh_wall_hist = {}) {
   const auto pt = p;
   const auto wl = wall_load;
   const auto off = cl.offsets, troff = cl.tr_offsets, trs = cl.tr_slots;
@@ -280,6 +295,9 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
   const auto mt = mat;
   const auto wh = wall_hist;
   const int nw = walls.count();
+  const bool cohesive = coh.any(), keep = coh.keepsHistory();
+  const CohesionSet cs = coh;
+  const auto cwh = coh_wall_hist;
   Kokkos::parallel_for(
       "dem::Forces::gather", Kokkos::RangePolicy<Exec>(0, p.n), KOKKOS_LAMBDA(const index_t i) {
         Vec3 F = zero3(), T = zero3();
@@ -302,12 +320,24 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
           const ContactState c = wallState(wc, r, m, v, w, dt, a);
           typename Model::History hs;
           if constexpr (Model::has_history) hs = wh(i, k);
-          const ContactForce cf = model.evaluate(mt(si, mt.wall()), c, PairInfo{si, mt.wall(), r, real(0)}, hs);
+          const PairInfo pair{si, mt.wall(), r, real(0)};
+          const ContactForce cf = model.evaluate(mt(si, mt.wall()), c, pair, hs);
           if constexpr (Model::has_history) wh(i, k) = hs;
           F += cf.Ft - cf.Fn * c.n;
           T += a * cross(c.n, cf.Ft);
+          Vec3 Fw = cf.Fn * c.n - cf.Ft;  // the particle's force on the wall
+#if !defined(DEM_DRY_ONLY)
+          if (cohesive) {
+            typename CohesionSet::History hc{};
+            if (keep) hc = cwh(i, k);
+            const ContactForce g = cs.force(pair, c, hc);
+            if (keep) cwh(i, k) = hc;
+            F += g.Ft - g.Fn * c.n;
+            T += a * cross(c.n, g.Ft);
+            Fw += g.Fn * c.n - g.Ft;
+          }
+#endif
           if (record_walls) {
-            const Vec3 Fw = cf.Fn * c.n - cf.Ft;  // the particle's force on the wall
             const int col = wall_load_columns * k;
             wl(i, col + 0) = Fw.x;
             wl(i, col + 1) = Fw.y;

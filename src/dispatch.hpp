@@ -1,103 +1,47 @@
-// THE explicit list of compiled physics. A scene's (normal, tangential) choice is turned into a
-// type here, once, on the host; kernels never switch on a model id. To compile another
-// combination, add it to CompiledModels — nothing else changes.
+// A scene's (normal, tangential) choice turned into a type, once, on the host; kernels never
+// switch on a model id. The compiled models are generated from the registry
+// (include/dem/laws/registry.hpp): Model<N, T> for every normal law N and every tangential law T
+// that admits it. The cohesive effects are not part of the type (include/dem/cohesion_set.hpp),
+// so the instantiations grow with normal x tangential laws, not with the subsets of effects.
 #pragma once
+#include <cstring>
 #include <string>
 #include <tuple>
+#include <utility>
 
-#include "model_factory.hpp"
+#include "dem/laws/registry.hpp"
 
 namespace dem {
 
-using CompiledModels = std::tuple<
-    // dry
-    Model<ThorntonNormal, MindlinTangential>,  // the default
-    Model<HertzNormal, MindlinTangential>,
-    Model<ThorntonNormal, LinearCoulombTangential>,
-    Model<HertzNormal, LinearCoulombTangential>,
-    Model<HertzNormal, NoTangential>,
-    Model<ThorntonNormal, NoTangential>
-#if !defined(DEM_DRY_ONLY)  // -DDEM_DRY_ONLY=ON: a dry-physics-only build, for the cost comparison
-    ,
-    // adhesive (JKR, Thornton-Ning) and cohesive
-    Model<ThorntonNingNormal, ThorntonYinTangential>,
-    Model<ThorntonNormal, MindlinTangential, CapillaryBridge, Lubrication>,
-    Model<ThorntonNormal, MindlinTangential, CapillaryBridge>,
-    Model<ThorntonNormal, MindlinTangential, VanDerWaals>,
-    Model<ThorntonNormal, MindlinTangential, Coulomb>
-#endif
-    >;
+namespace detail {
+template <class N, class T>
+using MaybeModel = std::conditional_t<admits<N, T>(), std::tuple<Model<N, T>>, std::tuple<>>;
+template <class N, class... T>
+using ModelsWithNormal = decltype(std::tuple_cat(std::declval<MaybeModel<N, T>>()...));
+template <class NL, class TL>
+struct ModelProduct;
+template <class... N, class... T>
+struct ModelProduct<LawList<N...>, LawList<T...>> {
+  using type = decltype(std::tuple_cat(std::declval<ModelsWithNormal<N, T...>>()...));
+};
+}  // namespace detail
 
-template <class L> constexpr NormalModel normalKey();
-template <> constexpr NormalModel normalKey<HertzNormal>() { return NormalModel::Hertz; }
-template <> constexpr NormalModel normalKey<ThorntonNormal>() { return NormalModel::Thornton; }
-template <> constexpr NormalModel normalKey<ThorntonNingNormal>() { return NormalModel::ThorntonNing; }
-template <class L> constexpr TangentialModel tangentialKey();
-template <> constexpr TangentialModel tangentialKey<MindlinTangential>() { return TangentialModel::Mindlin; }
-template <> constexpr TangentialModel tangentialKey<LinearCoulombTangential>() { return TangentialModel::LinearCoulomb; }
-template <> constexpr TangentialModel tangentialKey<NoTangential>() { return TangentialModel::None; }
-template <> constexpr TangentialModel tangentialKey<ThorntonYinTangential>() { return TangentialModel::ThorntonYin; }
+/// Every compiled (normal, tangential) model.
+using CompiledModels = typename detail::ModelProduct<NormalLaws, TangentialLaws>::type;
 
-inline std::string cohesionNames(unsigned mask) {
-  std::string s;
-  const char* names[] = {"capillary", "lubrication", "van_der_waals", "coulomb"};
-  for (int b = 0; b < 4; ++b)
-    if (mask & (1u << b)) s += std::string(s.empty() ? "\"" : ", \"") + names[b] + "\"";
-  return "[" + s + "]";
-}
-
-inline const char* sceneName(NormalModel m) {
-  switch (m) {
-    case NormalModel::Hertz: return "hertz";
-    case NormalModel::Thornton: return "thornton";
-    case NormalModel::ThorntonNing: return "thornton_ning";
-  }
-  return "?";
-}
-inline const char* sceneName(TangentialModel m) {
-  switch (m) {
-    case TangentialModel::None: return "none";
-    case TangentialModel::Mindlin: return "mindlin";
-    case TangentialModel::LinearCoulomb: return "linear_coulomb";
-    case TangentialModel::ThorntonYin: return "thornton_yin";
-  }
-  return "?";
-}
-
-/// Call f(ModelType{}) for the compiled model matching the scene; false if none is compiled.
+/// Call f(ModelType{}) for the compiled model with these law names; false if there is none.
 template <class F>
-bool withModel(NormalModel n, TangentialModel t, unsigned cohesion, F&& f) {
+bool withModel(const std::string& normal, const std::string& tangential, F&& f) {
   bool found = false;
   std::apply(
       [&](auto... m) {
-        ((!found && normalKey<typename decltype(m)::normal_law>() == n &&
-                  tangentialKey<typename decltype(m)::tangential_law>() == t &&
-                  CohesionMaskOf<decltype(m)>::value == cohesion
+        ((!found && normal == decltype(m)::normal_law::name && tangential == decltype(m)::tangential_law::name
               ? (f(m), found = true)
               : false),
          ...);
       },
       CompiledModels{});
   return found;
-}
-template <class F>
-bool withModel(const Scene& s, F&& f) {
-  return withModel(s.normal, s.tangential, cohesionMask(s.cohesion), std::forward<F>(f));
-}
-
-/// "model.normal = thornton, model.tangential = mindlin" lines for every compiled model.
-inline std::string compiledModelList() {
-  std::string s;
-  std::apply(
-      [&](auto... m) {
-        ((s += std::string("  model.normal = \"") + sceneName(normalKey<typename decltype(m)::normal_law>()) +
-               "\", model.tangential = \"" + sceneName(tangentialKey<typename decltype(m)::tangential_law>()) +
-               "\", model.cohesion = " + cohesionNames(CohesionMaskOf<decltype(m)>::value) + "  (" +
-               decltype(m)::name() + ")\n"),
-         ...);
-      },
-      CompiledModels{});
-  return s;
 }
 
 }  // namespace dem

@@ -3,10 +3,12 @@
 // once, on the host. One overload per law; Model instances are assembled from them.
 #pragma once
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "cohesion/adhesion.hpp"
 #include "cohesion/bridge_table.hpp"
+#include "dem/cohesion_set.hpp"
 #include "dem/laws/capillary.hpp"
 #include "dem/laws/coulomb.hpp"
 #include "dem/laws/hertz.hpp"
@@ -18,6 +20,7 @@
 #include "dem/laws/van_der_waals.hpp"
 #include "dem/materials.hpp"
 #include "dem/model.hpp"
+#include "model/model_space.hpp"
 #include "scene.hpp"
 
 namespace dem {
@@ -87,41 +90,25 @@ inline Lubrication buildLaw(const Scene& s, LawTag<Lubrication>) {
   return l;
 }
 
-/// Which scene flag enables each cohesive part (bit mask over CohesionSpec's effects).
-enum CohesionBit : unsigned { kCapillary = 1, kLubrication = 2, kVanDerWaals = 4, kCoulomb = 8 };
-template <class L> constexpr unsigned cohesionBit();
-template <> constexpr unsigned cohesionBit<CapillaryBridge>() { return kCapillary; }
-template <> constexpr unsigned cohesionBit<Lubrication>() { return kLubrication; }
-template <> constexpr unsigned cohesionBit<VanDerWaals>() { return kVanDerWaals; }
-template <> constexpr unsigned cohesionBit<Coulomb>() { return kCoulomb; }
-
-inline unsigned cohesionMask(const CohesionSpec& c) {
-  return (c.capillary ? kCapillary : 0u) | (c.lubrication ? kLubrication : 0u) |
-         (c.van_der_waals ? kVanDerWaals : 0u) | (c.coulomb ? kCoulomb : 0u);
+/// The cohesive effects a scene names, built from its tables (include/dem/cohesion_set.hpp).
+inline CohesionSet buildCohesion(const Scene& s) {
+  CohesionSet c;
+  CohesionSpec spec = s.cohesion;
+  applyToEffects(c.parts, [&](auto& law) {
+    using L = std::decay_t<decltype(law)>;
+    if (const bool* on = cohesionFlag(spec, L::name); on && *on) c.enable(buildLaw(s, LawTag<L>{}));
+  });
+  return c;
 }
 
-template <class... C>
-struct CohesionMaskOf;
-template <class N, class T, class... C>
-struct CohesionMaskOf<Model<N, T, C...>> {
-  static constexpr unsigned value = (0u | ... | cohesionBit<C>());
-};
-
-template <class... C>
-void fillCohesion(CohesionList<C...>&, const Scene&) {}
-template <class H, class... R>
-void fillCohesion(CohesionList<H, R...>& l, const Scene& s) {
-  l.head = buildLaw(s, LawTag<H>{});
-  fillCohesion(l.rest, s);
-}
-
-/// The Model instance for a scene.
+/// The Model instance for a scene: its normal and tangential laws (the engine's dispatch) and, for
+/// a compile-time composition Model<N, T, Effects...> (tests), its effects from the scene's tables.
 template <class M>
 M buildModel(const Scene& s) {
   M m;
   m.normal = buildLaw(s, LawTag<typename M::normal_law>{});
   m.tangential = buildLaw(s, LawTag<typename M::tangential_law>{});
-  fillCohesion(m.cohesion, s);
+  applyToEffects(m.cohesion, [&](auto& law) { law = buildLaw(s, LawTag<std::decay_t<decltype(law)>>{}); });
   return m;
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dispatch.hpp"
+#include "model/model_space.hpp"
 #include "run_backend.hpp"
 #include "setup_scene.hpp"
 
@@ -39,7 +40,7 @@ std::string compiledPhysics() {
   os << "\nprecision: double\n";
 #endif
   os << "walls: plane, rotating drum (cylinder about z); periodic axes\n";
-  os << "compiled contact models:\n" << compiledModelList();
+  os << modelSpaceText();
   return os.str();
 }
 
@@ -64,13 +65,13 @@ void checkOutputDir(const std::string& dir, bool force) {
 
 void runScene(const Scene& scene, const RunOptions& opt) {
   checkOutputDir(opt.out_dir, opt.force);
-  bool compiled = withModel(scene, [](auto) {});
-  if (!compiled) {
-    throw SceneError(scene.source + ": key 'model': normal = \"" + sceneName(scene.normal) + "\" with tangential = \"" +
-                     sceneName(scene.tangential) + "\" and cohesion = " + cohesionNames(cohesionMask(scene.cohesion)) +
-                     " is not compiled into this build; compiled:\n" + compiledModelList() +
-                     "(add the combination to CompiledModels in src/dispatch.hpp)");
-  }
+  // The scene parser refuses what cannot run (refusal()); this is the same rule, for a Scene built
+  // in code, and the check that the dispatch compiled every admitted pair.
+  if (const std::string why = refusal(scene.normal, scene.tangential, namedEffects(scene.cohesion)); !why.empty())
+    throw SceneError(scene.source + ": key 'model': " + why);
+  if (!withModel(scene.normal, scene.tangential, [](auto) {}))
+    throw std::logic_error("model.normal = \"" + scene.normal + "\" with model.tangential = \"" + scene.tangential +
+                           "\" is admitted but not compiled (src/dispatch.hpp)");
   const SceneSetup su = setupScene(scene);
   if (!opt.quiet)
     for (const std::string& note : su.notes) std::fprintf(stderr, "[dem] %s\n", note.c_str());

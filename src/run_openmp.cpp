@@ -5,7 +5,7 @@
 namespace dem {
 void runOpenMP(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
 #if defined(KOKKOS_ENABLE_OPENMP)
-  withModel(scene, [&](auto m) { runWith<Kokkos::OpenMP, decltype(m)>(scene, su, opt); });
+  withModel(scene.normal, scene.tangential, [&](auto m) { runWith<Kokkos::OpenMP, decltype(m)>(scene, su, opt); });
 #else
   (void)scene; (void)su; (void)opt;
   throw std::runtime_error("this build's Kokkos has no OpenMP backend; use --backend serial");

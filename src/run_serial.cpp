@@ -4,6 +4,6 @@
 
 namespace dem {
 void runSerial(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
-  withModel(scene, [&](auto m) { runWith<Kokkos::Serial, decltype(m)>(scene, su, opt); });
+  withModel(scene.normal, scene.tangential, [&](auto m) { runWith<Kokkos::Serial, decltype(m)>(scene, su, opt); });
 }
 }  // namespace dem

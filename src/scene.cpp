@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "io/lammps_data.hpp"
+#include "model/model_space.hpp"
 #include "scene/reader.hpp"
 #include "scene/validate.hpp"
 
@@ -54,9 +55,9 @@ void readCohesionMaterial(const Scene& s, const Reader& r, bool& wet, double& an
                           double& surface_energy, double& hamaker) {
   wet = r.boolean("wet", true);
   angle = r.real("contact_angle_deg", interval(0, false, 90, true), "deg", 0.0);
-  const bool ning = s.normal == NormalModel::ThorntonNing;
+  const bool ning = adhesiveNormal(s);
   if (ning && !r.has("surface_energy"))
-    r.missing("surface_energy", "a number > 0 J/m^2 when model.normal = \"thornton_ning\"");
+    r.missing("surface_energy", "a number > 0 J/m^2 when model.normal = \"" + s.normal + "\" (adhesive)");
   surface_energy = r.real("surface_energy", ning ? kPositive : kNonNegative, "J/m^2", 0.0);
   const bool vdw = s.cohesion.van_der_waals;
   if (vdw && !r.has("hamaker"))
@@ -69,8 +70,8 @@ void validateSpecies(Scene& s, const toml::table& root, const Reader& top) {
   if (!n) top.missing("species", "an array of tables [[species]] (at least one)");
   const toml::array* arr = n->as_array();
   if (!arr || arr->empty()) top.reject("species", "must be a non-empty array of tables [[species]]");
-  const bool plastic = s.normal != NormalModel::Hertz;
-  const std::string normal_name = "model.normal = \"" + kNormalModels[static_cast<int>(s.normal)] + "\"";
+  const bool plastic = plasticNormal(s);
+  const std::string normal_name = "model.normal = \"" + s.normal + "\"";
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const std::string path = "species." + std::to_string(i);
     const toml::table* t = (*arr)[i].as_table();
@@ -176,16 +177,13 @@ void readCohesionList(CohesionSpec& c, const Reader& m) {
                            " (e.g. [\"capillary\", \"lubrication\"]; [] = none)";
   const toml::array* a = n->as_array();
   if (!a) m.reject("cohesion", "must be " + want + ", got " + typeName(*n));
-  bool* flag[] = {&c.capillary, &c.lubrication, &c.van_der_waals, &c.coulomb};
   for (const toml::node& e : *a) {
     const auto* str = e.as_string();
     if (!str) m.reject("cohesion", "must be " + want + "; an element is " + typeName(e));
-    const auto it = std::find(kCohesionEffects.begin(), kCohesionEffects.end(), str->get());
-    if (it == kCohesionEffects.end())
-      m.reject("cohesion", "\"" + str->get() + "\" is not an effect; must be " + want);
-    bool& on = *flag[it - kCohesionEffects.begin()];
-    if (on) m.reject("cohesion", "\"" + str->get() + "\" is listed twice; must be " + want);
-    on = true;
+    bool* on = cohesionFlag(c, str->get());
+    if (!on) m.reject("cohesion", "\"" + str->get() + "\" is not an effect; must be " + want);
+    if (*on) m.reject("cohesion", "\"" + str->get() + "\" is listed twice; must be " + want);
+    *on = true;
   }
 }
 
@@ -194,7 +192,7 @@ void readCohesionList(CohesionSpec& c, const Reader& m) {
 /// defaults) when it is. Needs the species (coulomb.cutoff is checked against the largest radius).
 void validateCohesion(Scene& s, const toml::table& root, const Reader& top) {
   CohesionSpec& c = s.cohesion;
-  const bool ning = s.normal == NormalModel::ThorntonNing;
+  const bool ning = adhesiveNormal(s);
   auto table = [&](const char* name, bool enabled, const Keys& keys) {
     const toml::table* t = subTable(top, root, name, false, "");
     if (t && !enabled) {
@@ -383,14 +381,12 @@ Scene validate(const toml::table& root, const std::string& source) {
   const toml::table* model = subTable(top, root, "model", true, " with keys normal, tangential");
   Reader m(s.source, model, "model");
   m.onlyKeys(kModelKeys, "; " + availableEffects());
-  s.normal = static_cast<NormalModel>(m.choice("normal", kNormalModels));
-  const TangentialModel tangential_of[] = {TangentialModel::Mindlin, TangentialModel::LinearCoulomb,
-                                           TangentialModel::None, TangentialModel::ThorntonYin};
-  s.tangential = tangential_of[m.choice("tangential", kTangentialModels)];
-  if (s.tangential == TangentialModel::ThorntonYin && s.normal != NormalModel::ThorntonNing)
-    m.reject("tangential", "\"thornton_yin\" (adhesive Savkoor-Briggs/Thornton-Yin) requires "
-                           "model.normal = \"thornton_ning\" (it needs the JKR pull-off force)");
+  s.normal = kNormalModels[size_t(m.choice("normal", kNormalModels))];
+  s.tangential = kTangentialModels[size_t(m.choice("tangential", kTangentialModels))];
+  if (const std::string why = refusal(s.normal, s.tangential, {}); !why.empty()) m.reject("tangential", why);
   readCohesionList(s.cohesion, m);
+  if (const std::string why = refusal(s.normal, s.tangential, namedEffects(s.cohesion)); !why.empty())
+    m.reject("cohesion", why);
 
   const toml::table* run = subTable(top, root, "run", false, "");
   Reader r(s.source, run, "run");

@@ -44,8 +44,6 @@ struct WallSpec {           ///< material of every wall (drum, planes)
   double hamaker = 0;
 };
 
-enum class NormalModel { Hertz, Thornton, ThorntonNing };   ///< thornton_ning = adhesive (JKR) elastic-plastic
-enum class TangentialModel { None, Mindlin, LinearCoulomb, ThorntonYin };  ///< thornton_yin = adhesive (Savkoor-Briggs)
 
 /// Additive cohesive effects, enabled by name in model.cohesion = [...]; each has its own table.
 struct CohesionSpec {
@@ -167,8 +165,8 @@ struct Scene {
   SceneKind kind = SceneKind::Tumbler;
   std::vector<SpeciesSpec> species;
   WallSpec wall;
-  NormalModel normal = NormalModel::Thornton;
-  TangentialModel tangential = TangentialModel::Mindlin;
+  std::string normal = "thornton";     ///< model.normal: a normal law's name (include/dem/laws/registry.hpp)
+  std::string tangential = "mindlin";  ///< model.tangential: a tangential law's name
   CohesionSpec cohesion;
   RunSpec run;
   TumblerSpec tumbler;

@@ -1,4 +1,5 @@
 #include "setup_scene.hpp"
+#include "model/model_space.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,7 +22,7 @@ std::vector<PairMaterial> materialTable(const Scene& s) {
   std::vector<PairMaterial> t(size_t(ns + 1) * (ns + 1));
   for (int a = 0; a <= ns; ++a)
     for (int b = 0; b <= ns; ++b) t[size_t(a) * (ns + 1) + b] = combine(body[a], body[b]);
-  if (s.normal == NormalModel::Hertz)
+  if (!plasticNormal(s))
     for (auto& m : t) m.yield_stress = 0;
   return t;
 }

@@ -1,6 +1,8 @@
 // One simulation: particle state, neighbour machinery, contact history, walls, and the step.
-// Templated on the Kokkos execution space and the composed contact model; instantiated once per
-// (backend, model) in the explicit list in src/dispatch.cpp. Host code (scene, I/O) stays out.
+// Templated on the Kokkos execution space and the (normal, tangential) contact model;
+// instantiated once per (backend, model) of src/dispatch.hpp. The cohesive effects a scene names
+// are a runtime CohesionSet (include/dem/cohesion_set.hpp) with their own per-contact history,
+// allocated only when a named effect keeps one. Host code (scene, I/O) stays out.
 #pragma once
 #include <Kokkos_Core.hpp>
 #include <cmath>
@@ -12,6 +14,7 @@
 
 #include "checkpoint.hpp"
 #include "dem/bodies.hpp"
+#include "dem/cohesion_set.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
 #include "dem/history_store.hpp"
@@ -132,19 +135,28 @@ void fillParticles(Particles<Mem>& p, const InitialState& init) {
   Kokkos::deep_copy(p.species, hs); Kokkos::deep_copy(p.gid, hg);
 }
 
+/// ModelT is Model<Normal, Tangential> with the cohesion given as a CohesionSet, or (tests, a
+/// compile-time composition) Model<Normal, Tangential, Effects...>, whose effects become the set.
 template <class Exec, class ModelT>
 class Simulation {
  public:
   using exec_space = Exec;
   using mem = typename Exec::memory_space;
-  using Model = ModelT;
+  using Model = ::dem::Model<typename ModelT::normal_law, typename ModelT::tangential_law>;
   using History = typename Model::History;
+  using CohHistory = typename CohesionSet::History;
   template <class T> using View = Kokkos::View<T, mem>;
 
   Simulation(const InitialState& init, const Domain& dom, const WallSet& walls,
              const std::vector<PairMaterial>& table, int n_species, const SimulationParams& prm,
-             const Model& model = Model{})
-      : dom_(dom), walls_(walls), prm_(prm), model_(model) {
+             const ModelT& model = ModelT{}, const CohesionSet& cohesion = CohesionSet{})
+      : dom_(dom), walls_(walls), prm_(prm), coh_(cohesion) {
+    model_.normal = model.normal;
+    model_.tangential = model.tangential;
+    if constexpr (!ModelT::is_dry) {
+      if (cohesion.any()) throw std::logic_error("Simulation: cohesion given both in the model type and as a set");
+      coh_ = cohesionSetOf(model.cohesion);
+    }
     fillParticles(p_, init);
     const index_t n = p_.n;
 
@@ -159,6 +171,8 @@ class Simulation {
     det_.range = interactionRange(init, n_species);
     wall_hist_ = View<History**>("dem::History::walls", Model::has_history ? n : 0,
                                  Model::has_history ? walls_.count() : 0);
+    coh_wall_hist_ = View<CohHistory**>("dem::History::cohesion_walls", coh_.keepsHistory() ? n : 0,
+                                        coh_.keepsHistory() ? walls_.count() : 0);
     has_bodies_ = prm_.bodies.any();
     if (has_bodies_) allocateWallLoads();
     rebuild(/*force_reorder=*/true);
@@ -242,7 +256,7 @@ class Simulation {
   // --- checkpoints: everything that decides the future of the run, bit for bit ---
   void save(Checkpoint& c) const {
     Kokkos::fence();
-    c.model = Model::name();
+    c.model = modelName();
     c.time = time_;
     c.step = step_;
     c.rebuilds = rebuilds_;
@@ -288,6 +302,17 @@ class Simulation {
       }
       raw("history/walls", wall_hist_);
     }
+    if (coh_.keepsHistory()) {
+      auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), coh_hist_.w);
+      const CohesionHistory<Kokkos::HostSpace> host(hw);
+      std::vector<std::uint8_t>& out = c.bytes["history/cohesion_pairs"];
+      out.resize(size_t(cl_.n_slots) * sizeof(CohHistory));
+      for (index_t q = 0; q < cl_.n_slots; ++q) {
+        const CohHistory h = host.load(q);
+        std::memcpy(out.data() + size_t(q) * sizeof(CohHistory), static_cast<const void*>(&h), sizeof(CohHistory));
+      }
+      raw("history/cohesion_walls", coh_wall_hist_);
+    }
     if (has_bodies_) c.f64["bodies/lid"] = packBodies();
     const auto* wb = reinterpret_cast<const std::uint8_t*>(&walls_);
     c.bytes["walls"].assign(wb, wb + sizeof(WallSet));
@@ -295,8 +320,8 @@ class Simulation {
 
   /// Continue from a checkpoint of the same scene and model (throws std::runtime_error if not).
   void restore(const Checkpoint& c) {
-    if (c.model != Model::name())
-      throw std::runtime_error("checkpoint was written by model " + c.model + ", this run uses " + Model::name());
+    if (c.model != modelName())
+      throw std::runtime_error("checkpoint was written by model " + c.model + ", this run uses " + modelName());
     const auto need = [&](const auto& m, const std::string& k) -> const auto& {
       const auto it = m.find(k);
       if (it == m.end()) throw std::runtime_error("checkpoint lacks " + k);
@@ -361,6 +386,27 @@ class Simulation {
         Kokkos::deep_copy(wall_hist_, h);
       }
     }
+    if (coh_.keepsHistory()) {
+      const auto& src = need(c.bytes, "history/cohesion_pairs");
+      if (src.size() != size_t(cl_.n_slots) * sizeof(CohHistory))
+        throw std::runtime_error("checkpoint history/cohesion_pairs does not match this build's history layout");
+      coh_hist_ = CohesionHistory<mem>("dem::History::cohesion_pairs", cl_.n_slots);
+      auto hw = Kokkos::create_mirror_view(coh_hist_.w);
+      const CohesionHistory<Kokkos::HostSpace> host(hw);
+      for (index_t q = 0; q < cl_.n_slots; ++q) {
+        CohHistory h;
+        std::memcpy(static_cast<void*>(&h), src.data() + size_t(q) * sizeof(CohHistory), sizeof(CohHistory));
+        host.store(q, h);
+      }
+      Kokkos::deep_copy(coh_hist_.w, hw);
+      const auto& sw = need(c.bytes, "history/cohesion_walls");
+      coh_wall_hist_ = View<CohHistory**>("dem::History::cohesion_walls", n, walls_.count());
+      auto h = Kokkos::create_mirror_view(coh_wall_hist_);
+      if (sw.size() != h.span() * sizeof(CohHistory))
+        throw std::runtime_error("checkpoint history/cohesion_walls does not match this build's history layout");
+      std::memcpy(static_cast<void*>(h.data()), sw.data(), sw.size());
+      Kokkos::deep_copy(coh_wall_hist_, h);
+    }
     const auto& wb = need(c.bytes, "walls");
     if (wb.size() != sizeof(WallSet)) throw std::runtime_error("checkpoint walls do not match this build");
     std::memcpy(static_cast<void*>(&walls_), wb.data(), sizeof(WallSet));
@@ -386,6 +432,17 @@ class Simulation {
   long stepCount() const { return step_; }
   double dt() const { return prm_.dt; }
   long rebuilds() const { return rebuilds_; }
+  /// The cohesive effects this run evaluates (mask 0: none).
+  const CohesionSet& cohesion() const { return coh_; }
+  /// "thornton+mindlin+capillary+lubrication": the laws, then the named effects in registry order.
+  std::string modelName() const { return Model::name() + (coh_.any() ? "+" + coh_.names() : std::string()); }
+  /// Largest surface gap at which the model or a named effect acts for this pair (0: contact only).
+  double range(const PairInfo& pair) const {
+    double r = double(coh_.range(pair));
+    if constexpr (HasRange<typename Model::normal_law>::value)
+      r = std::max(r, double(model_.normal.range(pair.si, pair.sj, pair.Ri, pair.Rj)));
+    return r;
+  }
 
   /// Number of listed pairs in actual contact (overlap > 0).
   index_t contactCount() const { return countContacts<Exec>(p_, cl_, dom_); }
@@ -480,9 +537,9 @@ class Simulation {
 
   void computeForces(bool record_walls = false) {
     slot_forces_.resize(cl_.n_slots);
-    pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_);
+    pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_, coh_, coh_hist_);
     gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt), wall_hist_,
-                       wall_load_, record_walls);
+                       wall_load_, record_walls, coh_, coh_wall_hist_);
   }
 
   /// Host copy of row i of a View (one particle or slot), for messages.
@@ -537,20 +594,15 @@ class Simulation {
   /// Largest interaction range beyond contact over every species pair present (host side; the
   /// laws' range() is host-callable). A dry model gives 0.
   double interactionRange(const InitialState& init, int n_species) const {
-    if constexpr (Model::is_dry && !HasRange<typename Model::normal_law>::value) {
-      (void)init; (void)n_species;
-      return 0.0;
-    } else {
-      std::vector<double> rmax(size_t(n_species), 0.0);
-      for (size_t i = 0; i < init.radius.size(); ++i)
-        rmax[size_t(init.species[i])] = std::max(rmax[size_t(init.species[i])], init.radius[i]);
-      double r = 0;
-      for (int a = 0; a < n_species; ++a)
-        for (int b = 0; b < n_species; ++b)
-          if (rmax[a] > 0 && rmax[b] > 0)
-            r = std::max(r, double(model_.range(PairInfo{a, b, real(rmax[a]), real(rmax[b])})));
-      return r;
-    }
+    if (!coh_.any() && !HasRange<typename Model::normal_law>::value) return 0.0;
+    std::vector<double> rmax(size_t(n_species), 0.0);
+    for (size_t i = 0; i < init.radius.size(); ++i)
+      rmax[size_t(init.species[i])] = std::max(rmax[size_t(init.species[i])], init.radius[i]);
+    double r = 0;
+    for (int a = 0; a < n_species; ++a)
+      for (int b = 0; b < n_species; ++b)
+        if (rmax[a] > 0 && rmax[b] > 0) r = std::max(r, range(PairInfo{a, b, real(rmax[a]), real(rmax[b])}));
+    return r;
   }
 
   /// Wrap periodic coordinates, bin, maybe reorder by cell, detect, and carry history over.
@@ -561,6 +613,7 @@ class Simulation {
     if (reorder) {
       reo_.reorder(det_.cells, p_);
       remapWallHistory<Exec>(wall_hist_, reo_.perm, p_.n, wall_scratch_);
+      if (coh_.keepsHistory()) remapWallHistory<Exec>(coh_wall_hist_, reo_.perm, p_.n, coh_wall_scratch_);
     }
     det_.detect(p_, dom_);
     if constexpr (Model::has_history) {
@@ -569,6 +622,15 @@ class Simulation {
       } else {
         remapHistory<Exec>(det_.previousList(), hist_, det_.previousGid(), det_.list(), det_.gid(), hist_spare_, inv_);
         std::swap(hist_, hist_spare_);
+      }
+    }
+    if (coh_.keepsHistory()) {
+      if (rebuilds_ == 0) {
+        coh_hist_ = CohesionHistory<mem>("dem::History::cohesion_pairs", det_.list().n_slots);
+      } else {
+        remapHistory<Exec>(det_.previousList(), coh_hist_, det_.previousGid(), det_.list(), det_.gid(), coh_hist_spare_,
+                           inv_);
+        std::swap(coh_hist_, coh_hist_spare_);
       }
     }
     cl_ = det_.list();
@@ -590,12 +652,15 @@ class Simulation {
   SimulationParams prm_;
   MaterialTable<mem> mat_;
   Model model_{};
+  CohesionSet coh_;
 
   ContactDetector<Exec> det_;
   Reorderer<Exec> reo_;
   ContactList<mem> cl_;
   HistoryStore<History, mem> hist_, hist_spare_;
   View<History**> wall_hist_, wall_scratch_;
+  CohesionHistory<mem> coh_hist_, coh_hist_spare_;
+  View<CohHistory**> coh_wall_hist_, coh_wall_scratch_;
   View<index_t*> inv_;
   SlotForces<mem> slot_forces_;
   View<real**> wall_load_;      ///< per-particle wall loads of a recorded step (recordWallLoads)

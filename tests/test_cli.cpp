@@ -20,6 +20,7 @@
 #include <string>
 
 #include "checkpoint.hpp"
+#include "model/model_space.hpp"
 #include "output/snapshot_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -60,7 +61,24 @@ TEST(Cli, InfoListsBackendsAndPhysics) {
   ASSERT_EQ(r.rc, 0) << r.output;
   EXPECT_NE(r.output.find("Kokkos 3."), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("serial"), std::string::npos);
-  EXPECT_NE(r.output.find("model.normal = \"thornton\", model.tangential = \"mindlin\""), std::string::npos);
+  // The model space, from the registry: every law by its name, and the count of combinations that run.
+  EXPECT_NE(r.output.find("model space"), std::string::npos) << r.output;
+  long runs = 0;
+  for (const auto& n : dem::normalLaws())
+    for (const auto& t : dem::tangentialLaws()) {
+      EXPECT_NE(r.output.find("\"" + n.name + "\""), std::string::npos) << n.name;
+      EXPECT_NE(r.output.find("\"" + t.name + "\""), std::string::npos) << t.name;
+      const size_t ne = dem::cohesiveEffects().size();
+      for (unsigned m = 0; m < (1u << ne); ++m) {
+        std::vector<std::string> e;
+        for (size_t k = 0; k < ne; ++k)
+          if (m & (1u << k)) e.push_back(dem::cohesiveEffects()[k].name);
+        runs += dem::refusal(n.name, t.name, e).empty();
+      }
+    }
+  for (const auto& c : dem::cohesiveEffects()) EXPECT_NE(r.output.find("\"" + c.name + "\""), std::string::npos) << c.name;
+  EXPECT_GT(runs, 100);  // 3 normal x 4 tangential laws (10 admitted pairs) x 16 subsets, less the refused
+  EXPECT_NE(r.output.find(std::to_string(runs) + " combinations run"), std::string::npos) << r.output;
 }
 
 TEST(Cli, EverySceneRunsAndItsSummaryIsSane) {

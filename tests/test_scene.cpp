@@ -84,8 +84,8 @@ TEST(Scene, DefaultTumblerHoldsAbout1500To3000Particles) {
   const dem::Scene s = dem::loadScene(kScenes + "/tumbler.toml");
   ASSERT_EQ(s.kind, dem::SceneKind::Tumbler);
   ASSERT_EQ(s.species.size(), 2u);
-  EXPECT_EQ(s.normal, dem::NormalModel::Thornton);
-  EXPECT_EQ(s.tangential, dem::TangentialModel::Mindlin);
+  EXPECT_EQ(s.normal, "thornton");
+  EXPECT_EQ(s.tangential, "mindlin");
   EXPECT_EQ(s.tumbler.initial, "segregated");
   const auto& t = s.tumbler;
   // Solids volume = bed area * depth * solid fraction; random packings span 0.55-0.64.
@@ -104,7 +104,7 @@ TEST(Scene, ImpactScenesLastLongerThanTheirContactAndMatchTheirRegime) {
   {  // elastic sphere on plane: Hertz, head-on, the run covers >= 2 contact times
     const dem::Scene s = dem::loadScene(kScenes + "/impact_plane_elastic.toml");
     const auto& p = s.species[0];
-    EXPECT_EQ(s.normal, dem::NormalModel::Hertz);
+    EXPECT_EQ(s.normal, "hertz");
     EXPECT_EQ(s.impact.angle_deg, 0.0);
     const double es = effectiveModulus(p.youngs_modulus, p.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio);
     const double tc = hertzContactTime(sphereMass(p), p.radius, es, s.impact.speed);
@@ -114,7 +114,7 @@ TEST(Scene, ImpactScenesLastLongerThanTheirContactAndMatchTheirRegime) {
   {  // plastic: Thornton, impact speed several times the yield velocity
     const dem::Scene s = dem::loadScene(kScenes + "/impact_plane_plastic.toml");
     const auto& p = s.species[0];
-    EXPECT_EQ(s.normal, dem::NormalModel::Thornton);
+    EXPECT_EQ(s.normal, "thornton");
     const double es = effectiveModulus(p.youngs_modulus, p.poisson_ratio, s.wall.youngs_modulus, s.wall.poisson_ratio);
     // Thornton (1997) eq. 13: V_y = 1.56 (py^5 / (E*^4 rho))^(1/2).
     const double vy = 1.56 * std::sqrt(std::pow(p.yield_stress, 5) / (std::pow(es, 4) * p.density));
@@ -295,7 +295,7 @@ TEST(Scene, OverridesApplyBeforeValidation) {
   EXPECT_EQ(s.run.gravity[2], 0.5);
   EXPECT_EQ(s.species[1].radius, 0.7e-3);
   EXPECT_EQ(s.species[0].radius, 1.2e-3);
-  EXPECT_EQ(s.normal, dem::NormalModel::Hertz);
+  EXPECT_EQ(s.normal, "hertz");
   EXPECT_TRUE(s.run.png_each_snapshot);
   EXPECT_EQ(s.run.seed, 42u);
   // The stored text carries the overrides.
@@ -402,8 +402,8 @@ TEST(Scene, AdhesiveImpactScenesFollowTheSourceAndStraddleTheCaptureVelocity) {
   const dem::Scene reb = dem::loadScene(kScenes + "/impact_adhesive_rebound.toml");
   for (const dem::Scene* s : {&cap, &reb}) {
     SCOPED_TRACE(s->source);
-    EXPECT_EQ(s->normal, dem::NormalModel::ThorntonNing);
-    EXPECT_EQ(s->tangential, dem::TangentialModel::ThorntonYin);
+    EXPECT_EQ(s->normal, "thornton_ning");
+    EXPECT_EQ(s->tangential, "thornton_yin");
     EXPECT_EQ(s->impact.target, "plane");
     const auto& p = s->species[0];
     // Dissertation sec. 8.3 (Thornton & Ning's particle): R = 2.45 um, rho = 1350, E = 1.2 GPa,
@@ -437,8 +437,8 @@ TEST(Scene, AdhesiveImpactScenesFollowTheSourceAndStraddleTheCaptureVelocity) {
 TEST(Scene, PlasticSteelImpactIsTheSourcesFastestNonAdhesiveTest) {
   const dem::Scene s = dem::loadScene(kScenes + "/impact_plastic_steel.toml");
   const auto& p = s.species[0];
-  EXPECT_EQ(s.normal, dem::NormalModel::Thornton);
-  EXPECT_EQ(s.tangential, dem::TangentialModel::Mindlin);
+  EXPECT_EQ(s.normal, "thornton");
+  EXPECT_EQ(s.tangential, "mindlin");
   EXPECT_FALSE(s.cohesion.any());
   EXPECT_EQ(p.radius, 1e-5);
   EXPECT_EQ(p.youngs_modulus, 2.15e11);
@@ -508,8 +508,8 @@ TEST(Scene, CohesionDefaultsAndEveryEffectTogetherParse) {
         path, {"model.cohesion=[]", "model.normal=\"thornton_ning\"", "model.tangential=\"thornton_yin\"",
                "species.0.surface_energy=0.1", "species.1.surface_energy=0.1", "wall.surface_energy=0.05",
                "adhesion.damping=0.2", "lubrication.viscosity=1e-3", "model.cohesion=[\"lubrication\"]"});
-    EXPECT_EQ(s.normal, dem::NormalModel::ThorntonNing);
-    EXPECT_EQ(s.tangential, dem::TangentialModel::ThorntonYin);
+    EXPECT_EQ(s.normal, "thornton_ning");
+    EXPECT_EQ(s.tangential, "thornton_yin");
     EXPECT_EQ(s.cohesion.adhesion_damping, 0.2);
     EXPECT_EQ(s.wall.surface_energy, 0.05);
     EXPECT_TRUE(s.cohesion.lubrication);  // the later model.cohesion override won
@@ -520,7 +520,7 @@ TEST(Scene, CohesionDefaultsAndEveryEffectTogetherParse) {
       SCOPED_TRACE(t);
       const dem::Scene s = dem::loadScene(kScenes + "/impact_adhesive_rebound.toml",
                                           {std::string("model.tangential=\"") + t + "\""});
-      EXPECT_EQ(s.normal, dem::NormalModel::ThorntonNing);
+      EXPECT_EQ(s.normal, "thornton_ning");
     }
   }
 }

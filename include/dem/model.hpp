@@ -53,15 +53,26 @@ struct PairInfo {
 };
 
 /// The cohesion parts, as a recursive list: head part + the rest. Empty list = dry.
+/// Besides the all-parts force()/range() of a compile-time model, the list serves the engine's
+/// runtime cohesion set (include/dem/cohesion_set.hpp): forceMasked()/rangeMasked() evaluate only
+/// the parts whose bit is set in `mask` (bit k = the k-th part), and get<L>() reaches a part.
 template <class... Parts>
 struct CohesionList {
   using History = NoHistory;
   static constexpr bool empty = true;
+  static constexpr int size = 0;
+  static constexpr unsigned history_bits = 0;  ///< bits of the parts that keep a history
   KOKKOS_FORCEINLINE_FUNCTION ContactForce force(const PairInfo&, const ContactState&, History&) const {
     return {real(0), zero3()};
   }
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce forceMasked(unsigned, const PairInfo&, const ContactState&, History&) const {
+    return {real(0), zero3()};
+  }
   KOKKOS_FORCEINLINE_FUNCTION real range(const PairInfo&) const { return real(0); }
+  KOKKOS_FORCEINLINE_FUNCTION real rangeMasked(unsigned, const PairInfo&) const { return real(0); }
   static std::string names() { return ""; }
+  static std::string namesMasked(unsigned) { return ""; }
+  template <class L> static constexpr int indexOf() { return -1; }
 };
 
 template <class Head, class... Rest>
@@ -87,6 +98,59 @@ struct CohesionList<Head, Rest...> {
   static std::string names() {
     const std::string r = CohesionList<Rest...>::names();
     return std::string(Head::name) + (r.empty() ? "" : "+" + r);
+  }
+
+  static constexpr int size = 1 + CohesionList<Rest...>::size;
+  static constexpr unsigned history_bits =
+      (std::is_empty_v<typename Head::History> ? 0u : 1u) | (CohesionList<Rest...>::history_bits << 1);
+  /// The parts whose bit is set in `mask`, summed in list order; the others are not evaluated and
+  /// their history is left as it is.
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce forceMasked(unsigned mask, const PairInfo& p, const ContactState& c,
+                                                       History& h) const {
+    ContactForce a{real(0), zero3()};
+    if (mask & 1u) {
+      auto hh = h.first();
+      a = head.force(p.si, p.sj, p.Ri, p.Rj, c, hh);
+      if constexpr (!std::is_empty_v<typename Head::History>) h.first() = hh;
+    }
+    if constexpr (sizeof...(Rest) > 0) {
+      if (mask >> 1) {
+        auto hr = h.second();
+        const ContactForce b = rest.forceMasked(mask >> 1, p, c, hr);
+        if constexpr (!std::is_empty_v<typename CohesionList<Rest...>::History>) h.second() = hr;
+        a = {a.Fn + b.Fn, a.Ft + b.Ft};
+      }
+    }
+    return a;
+  }
+  KOKKOS_FORCEINLINE_FUNCTION real rangeMasked(unsigned mask, const PairInfo& p) const {
+    const real a = (mask & 1u) ? head.range(p.si, p.sj, p.Ri, p.Rj) : real(0);
+    const real b = rest.rangeMasked(mask >> 1, p);
+    return a > b ? a : b;
+  }
+  static std::string namesMasked(unsigned mask) {
+    const std::string r = CohesionList<Rest...>::namesMasked(mask >> 1);
+    if (!(mask & 1u)) return r;
+    return std::string(Head::name) + (r.empty() ? "" : "+" + r);
+  }
+  /// Position of part L in the list (-1 if absent).
+  template <class L>
+  static constexpr int indexOf() {
+    if constexpr (std::is_same_v<L, Head>) return 0;
+    else {
+      constexpr int k = CohesionList<Rest...>::template indexOf<L>();
+      return k < 0 ? -1 : 1 + k;
+    }
+  }
+  template <class L>
+  KOKKOS_FORCEINLINE_FUNCTION L& get() {
+    if constexpr (std::is_same_v<L, Head>) return head;
+    else return rest.template get<L>();
+  }
+  template <class L>
+  KOKKOS_FORCEINLINE_FUNCTION const L& get() const {
+    if constexpr (std::is_same_v<L, Head>) return head;
+    else return rest.template get<L>();
   }
 };
 
@@ -218,7 +282,7 @@ struct Model {
 /// A law that contributes nothing (e.g. frictionless tangential).
 struct NoTangential {
   using History = NoHistory;
-  static constexpr const char* name = "frictionless";
+  static constexpr const char* name = "none";
   KOKKOS_FORCEINLINE_FUNCTION Vec3 force(const PairMaterial&, const ContactState&, real, History&) const {
     return zero3();
   }

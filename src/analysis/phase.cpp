@@ -1,5 +1,6 @@
 // Dimensionless analysis and phase prediction; see phase.hpp for the equations and their sources.
 #include "analysis/phase.hpp"
+#include "model/model_space.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -204,7 +205,7 @@ Report capillaryReport(const Scene& s, const Options& opt, double g) {
 
 Report vdwReport(const Scene& s, double g) {
   const Ordered o = order(s);
-  const bool jkr = s.normal == NormalModel::ThorntonNing;
+  const bool jkr = adhesiveNormal(s);
   // Gamma from the JKR work of adhesion, or from the Hamaker constant: Gamma = A / (12 pi D0^2)
   // (Israelachvili), D0 = the scene's van der Waals minimum separation.
   const double d0 = s.cohesion.vdw_min_separation;
@@ -243,7 +244,7 @@ std::string num(double v, int prec = 3) {
 }  // namespace
 
 std::vector<Report> analyse(const Scene& s, const Options& opt) {
-  const bool cap = s.cohesion.capillary, vdw = s.cohesion.van_der_waals || s.normal == NormalModel::ThorntonNing;
+  const bool cap = s.cohesion.capillary, vdw = s.cohesion.van_der_waals || adhesiveNormal(s);
   if (!cap && !vdw)
     throw SceneError(s.source + ": a dry scene has no Bond number: the phase prediction needs model.cohesion = "
                      "[\"capillary\"] (liquid bridges, eq. 6.1) or van der Waals cohesion (\"van_der_waals\" or "

@@ -13,7 +13,7 @@ namespace dem {
 template <class Exec, class Model>
 void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   using Sim = Simulation<Exec, Model>;
-  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene));
+  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene), buildCohesion(scene));
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Sim> hs(sim.particles());
   CsvWriter series(opt.out_dir + "/series.csv", {"time", "kinetic_energy", "contacts"});
@@ -36,7 +36,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
                  "collision), %ld steps, %s, %s\n",
                  int(hs.n()), scene.initial.lammps_data.c_str(), scene.box.periodic[0] ? 'x' : '-',
                  scene.box.periodic[1] ? 'y' : '-', scene.box.periodic[2] ? 'z' : '-', dt, su.timestep.fraction,
-                 su.timestep.steps_per_collision, total, Model::name().c_str(), backendName(opt.backend));
+                 su.timestep.steps_per_collision, total, sim.modelName().c_str(), backendName(opt.backend));
   double last_snap_time = sim.time();
   for (long s = sim.stepCount() + 1; s <= total; ++s) {
     loop.step(last_snap_time);
@@ -62,7 +62,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["lammps_data"] = scene.initial.lammps_data;
   j["backend"] = backendName(opt.backend);
   j["threads"] = Exec().concurrency();
-  j["model"] = Model::name();
+  j["model"] = sim.modelName();
   j["particles"] = hs.n();
   j["periodic"] = scene.box.periodic;
   j["box"] = {{"lo", {su.domain.lo[0], su.domain.lo[1], su.domain.lo[2]}},

@@ -112,9 +112,8 @@ class ImpactRecord {
 
 template <class Exec, class Model>
 void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
-  const Model model = buildModel<Model>(scene);
   Simulation<Exec, Model> sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params,
-                              model);
+                              buildModel<Model>(scene), buildCohesion(scene));
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Simulation<Exec, Model>> hs(sim.particles());
   hs.pull(sim.particles());
@@ -161,7 +160,7 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
   const index_t a0 = find(gid_t(ip));
   const PairInfo pair = plane ? PairInfo{hs.species(a0), int(scene.species.size()), hs.radius(a0), real(0)}
                               : PairInfo{hs.species(a0), hs.species(find(0)), hs.radius(a0), hs.radius(find(0))};
-  ImpactRecord rec(double(model.range(pair)));
+  ImpactRecord rec(sim.range(pair));
 
   const Kin before = kin();
   const Vec3 g = {real(scene.run.gravity[0]), real(scene.run.gravity[1]), real(scene.run.gravity[2])};
@@ -201,7 +200,7 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
   const std::vector<double>& curve = rec.curve();
   writer.writeTable("impact/force_overlap", curve, 2, {"overlap", "force"});
   if (curve.size() >= 4) {  // the force-displacement curve as a picture (the source's figs. 31-35)
-    PlotSeries fo{Model::name(), {}, {}};
+    PlotSeries fo{sim.modelName(), {}, {}};
     for (size_t q = 0; q + 1 < curve.size(); q += 2) {
       fo.x.push_back(curve[q]);
       fo.y.push_back(curve[q + 1]);
@@ -215,7 +214,7 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
   j["scene"] = scene.source;
   j["kind"] = "impact";
   j["backend"] = backendName(opt.backend);
-  j["model"] = Model::name();
+  j["model"] = sim.modelName();
   j["dt"] = sim.dt();
   j["steps"] = sim.stepCount();
   j["simulated_time"] = sim.time();

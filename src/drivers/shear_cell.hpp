@@ -55,7 +55,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
   const Scene es = withMoldSpecies(scene);  // bed species + floor and lid beads
   const ShearLayout& lay = su.shear;
   const ShearCellSpec& sc = scene.shear;
-  Sim sim(su.init, su.domain, su.walls, su.materials, int(es.species.size()), su.params, buildModel<Model>(es));
+  Sim sim(su.init, su.domain, su.walls, su.materials, int(es.species.size()), su.params, buildModel<Model>(es), buildCohesion(es));
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Sim> hs(sim.particles());
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -171,7 +171,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
                  "[dem] shear cell: %d bed particles, dt = %.3g s (%.2f of Rayleigh), %ld steps (%ld settling), lid %.4g m/s "
                  "under %.4g Pa, %s, %s\n",
                  lay.n_bed, dt, su.timestep.fraction, cap, settle, lay.lid_speed, lay.lid_load / lay.area,
-                 Model::name().c_str(), backendName(opt.backend));
+                 sim.modelName().c_str(), backendName(opt.backend));
   }
   double last_snap_time = sim.time();
   for (long s = sim.stepCount() + 1; s <= cap; ++s) {
@@ -239,7 +239,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
   j["kind"] = "shear_cell";
   j["backend"] = backendName(opt.backend);
   j["threads"] = Exec().concurrency();
-  j["model"] = Model::name();
+  j["model"] = sim.modelName();
   j["particles"] = hs.n();
   j["bed_particles"] = lay.n_bed;
   j["floor_beads"] = lay.n_floor_beads;
@@ -287,7 +287,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
       }
     }
   }
-  if (scene.cohesion.capillary || scene.cohesion.van_der_waals || scene.normal == NormalModel::ThorntonNing) {
+  if (scene.cohesion.capillary || scene.cohesion.van_der_waals || adhesiveNormal(scene)) {
     try {
       j["phase_prediction"] = nlohmann::json::parse(phase::reportsJson(phase::analyse(scene)));
     } catch (const SceneError& e) {

@@ -34,7 +34,7 @@ namespace dem {
 template <class Exec, class Model>
 void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   using Sim = Simulation<Exec, Model>;
-  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene));
+  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene), buildCohesion(scene));
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Sim> hs(sim.particles());
   const double R = su.drum_radius;
@@ -124,7 +124,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   Progress prog(cap, opt.progress_seconds, opt.quiet);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] tumbler: %d particles, dt = %.3g s (%.2f of Rayleigh, %.1f steps per collision), %ld steps, %s, %s\n",
-                 int(hs.n()), dt, su.timestep.fraction, su.timestep.steps_per_collision, total, Model::name().c_str(),
+                 int(hs.n()), dt, su.timestep.fraction, su.timestep.steps_per_collision, total, sim.modelName().c_str(),
                  backendName(opt.backend));
   double last_snap_time = sim.time();  // the snapshot just written (after a resume: not t = 0)
   for (long s = sim.stepCount() + 1; s <= cap; ++s) {
@@ -188,7 +188,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   j["kind"] = "tumbler";
   j["backend"] = backendName(opt.backend);
   j["threads"] = Exec().concurrency();
-  j["model"] = Model::name();
+  j["model"] = sim.modelName();
   j["particles"] = hs.n();
   j["dt"] = dt;
   j["dt_rayleigh"] = su.timestep.rayleigh;
@@ -230,7 +230,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
                          {"surface_velocity_m_s", stat(usurf_curve)}};
     }
   }
-  if (scene.cohesion.capillary || scene.cohesion.van_der_waals || scene.normal == NormalModel::ThorntonNing) {
+  if (scene.cohesion.capillary || scene.cohesion.van_der_waals || adhesiveNormal(scene)) {
     try {
       j["phase_prediction"] = nlohmann::json::parse(phase::reportsJson(phase::analyse(scene)));
     } catch (const SceneError& e) {  // e.g. not a binary mixture: say why instead of a prediction

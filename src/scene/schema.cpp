@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "model/model_space.hpp"
 #include "scene/validate.hpp"
 
 namespace dem::scene_detail {
@@ -22,9 +23,10 @@ const Keys kSpeciesKeys = {"name", "radius", "density", "youngs_modulus", "poiss
 const Keys kWallKeys = {"youngs_modulus", "poisson_ratio", "friction", "yield_stress", "wet",
                         "contact_angle_deg", "surface_energy", "hamaker"};
 const Keys kModelKeys = {"normal", "tangential", "cohesion"};
-const Keys kNormalModels = {"hertz", "thornton", "thornton_ning"};  // order = NormalModel
-const Keys kTangentialModels = {"mindlin", "linear_coulomb", "none", "thornton_yin"};
-const Keys kCohesionEffects = {"capillary", "lubrication", "van_der_waals", "coulomb"};
+// The law names come from the laws themselves (the registry, include/dem/laws/registry.hpp).
+const Keys kNormalModels = lawNames(normalLaws());
+const Keys kTangentialModels = lawNames(tangentialLaws());
+const Keys kCohesionEffects = lawNames(cohesiveEffects());
 const Keys kCapillaryKeys = {"surface_tension", "bridge_volume_fraction", "table_points"};
 const Keys kLubricationKeys = {"viscosity", "min_gap", "max_gap"};
 const Keys kVdwKeys = {"min_separation", "cutoff"};

@@ -1,4 +1,5 @@
 #include "scene/shear_cell_setup.hpp"
+#include "model/model_space.hpp"
 
 #include <algorithm>
 #include <array>
@@ -349,7 +350,7 @@ void finishShearCell(const Scene& s, SceneSetup& out) {
       const double Rs = A.radius * B.radius / (A.radius + B.radius);
       double d = std::pow(3 * F / (4 * Es * std::sqrt(Rs)), 2.0 / 3.0);
       double py = 0;
-      if (s.normal != NormalModel::Hertz) {
+      if (plasticNormal(s)) {
         const double ya = A.yield_stress, yb = B.yield_stress;
         py = ya > 0 && yb > 0 ? std::min(ya, yb) : std::max(ya, yb);
       }

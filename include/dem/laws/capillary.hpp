@@ -38,7 +38,7 @@ KOKKOS_INLINE_FUNCTION real hermiteLookup(const real* f, const real* d, int n, r
 }
 
 struct CapillaryBridge {
-  static constexpr const char* name = "capillary-bridge";
+  static constexpr const char* name = "capillary";
 
   struct History {
     real formed;  ///< 1 while a bridge exists, else 0

@@ -96,7 +96,7 @@ KOKKOS_FORCEINLINE_FUNCTION real mindlinStiffness(real G_star, real R_star, real
 }  // namespace detail
 
 struct LinearCoulombTangential {
-  static constexpr const char* name = "linear-coulomb";
+  static constexpr const char* name = "linear_coulomb";
 
   struct History {
     Vec3 Ft;  ///< tangential force on i [N]

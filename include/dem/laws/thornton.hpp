@@ -30,6 +30,7 @@ KOKKOS_FORCEINLINE_FUNCTION real thorntonYieldOverlap(real E_star, real R_star, 
 
 struct ThorntonNormal {
   static constexpr const char* name = "thornton";
+  static constexpr bool plastic = true;  ///< needs the species' yield_stress
 
   /// Plastic state of one contact. All zero = virgin contact. No vector parts: flip() is a no-op.
   struct History {

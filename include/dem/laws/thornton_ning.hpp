@@ -119,6 +119,8 @@ KOKKOS_INLINE_FUNCTION real plasticForce(real a, real ay, real R, real E, real G
 
 struct ThorntonNingNormal {
   static constexpr const char* name = "thornton_ning";
+  static constexpr bool plastic = true;   ///< needs the species' yield_stress
+  static constexpr bool adhesive = true;  ///< needs the species' surface_energy (JKR)
   static constexpr int kMaxPairs = 5;   ///< kMaxSpecies (4) + the wall
   static constexpr real kRpCap = 100;   ///< R_p <= kRpCap R* (bounds the separation range)
 
@@ -225,6 +227,9 @@ struct ThorntonNingNormal {
 ///  The Mindlin microslip softening (eq. 4.12-4.13) is not applied (linear spring up to T_lim).
 struct ThorntonYinTangential {
   static constexpr const char* name = "thornton_yin";
+  /// The law admits only this normal law (include/dem/laws/registry.hpp), for this reason.
+  static constexpr const char* requires_normal = "thornton_ning";
+  static constexpr const char* requires_why = "it needs the JKR pull-off force F_c of the adhesive normal law";
   static constexpr int kMaxPairs = 5;
   real gamma[kMaxPairs][kMaxPairs] = {};  ///< work of adhesion per pair [J/m^2]
 

@@ -29,6 +29,11 @@ namespace dem {
 
 struct VanDerWaals {
   static constexpr const char* name = "van_der_waals";
+  /// Not with this normal law (include/dem/laws/registry.hpp), for this reason.
+  static constexpr const char* excludes_normal = "thornton_ning";
+  static constexpr const char* excludes_why =
+      "the JKR surface energy of thornton_ning already holds the adhesion in contact, and this law acts in contact "
+      "too (F(S_min)): the contact adhesion would be counted twice";
   static constexpr int kMaxPairs = 5;
   using History = NoHistory;
 
