@@ -1,0 +1,224 @@
+// The model space (issue 13 part 1): every (normal, tangential, cohesive effects) combination the
+// registry admits runs, the refused ones are refused with their reason, and the cohesive effects
+// compose: in any subset, each effect adds exactly its own force at a pair and at a wall.
+#include <gtest/gtest.h>
+
+#include <Kokkos_Core.hpp>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dispatch.hpp"
+#include "io/lammps_data.hpp"
+#include "model/model_space.hpp"
+#include "model_factory.hpp"
+#include "run.hpp"
+#include "scene.hpp"
+#include "setup_scene.hpp"
+#include "simulation.hpp"
+
+namespace fs = std::filesystem;
+using namespace dem;
+
+namespace {
+
+const double kR = 1e-3, kL = 20e-3;
+
+std::string tmp(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("dem_model_space_" + name);
+  fs::create_directories(p);
+  return p.string();
+}
+
+/// Three spheres of radius kR (species 1, 2, 1): a touching pair A-B approaching and sliding, and
+/// C touching the wall at x = 0, moving into it and spinning, 3.9 mm from A and 5.4 mm from B.
+std::string writeData(const std::string& dir) {
+  LammpsData d;
+  d.n_types = 2;
+  d.lo = {0, 0, 0};
+  d.hi = {kL, kL, kL};
+  d.id = {1, 2, 3};
+  d.type = {1, 2, 1};
+  d.radius = {kR, kR, kR};
+  d.density = {2500, 2500, 2500};
+  const double h = 0.5 * kL, ov = 1e-7, a = 4.5e-3;  // the pair's contact point at x = a
+  d.x = {a - kR + 0.5 * ov, h, h, a + kR - 0.5 * ov, h, h, kR - ov, h, h - 3 * kR};
+  d.v = {0.01, 0.02, 0, -0.01, -0.01, 0.005, -0.01, 0.01, 0};
+  d.w = {0, 0, 5, 0, 0, -3, 2, 0, 4};
+  const std::string path = dir + "/three.data";
+  writeLammpsData(path, d);
+  return path;
+}
+
+/// A box scene with every material key (each is accepted when its effect is off) and the tables
+/// of the named effects only (a table of an unnamed effect is refused).
+std::string sceneText(const std::string& data, const std::string& normal, const std::string& tangential,
+                      const std::vector<std::string>& effects, long steps) {
+  auto named = [&](const std::string& e) { return std::find(effects.begin(), effects.end(), e) != effects.end(); };
+  std::string list;
+  for (const auto& e : effects) list += (list.empty() ? "\"" : ", \"") + e + "\"";
+  std::string s = "kind = \"box\"\n[initial]\nlammps_data = \"" + data + "\"\n[box]\nperiodic = [false, true, true]\n" +
+                  "steps = " + std::to_string(steps) + "\n[run]\ngravity = [0.0, 0.0, 0.0]\nmax_impact_speed = 0.5\n";
+  for (int k = 0; k < 2; ++k)
+    s += "[[species]]\nname = \"s" + std::to_string(k) +
+         "\"\nyoungs_modulus = 1e8\npoisson_ratio = 0.3\nfriction = 0.4\nyield_stress = 5e6\n"
+         "surface_energy = 0.05\nhamaker = 6.5e-20\ncontact_angle_deg = 10\ncharge = " +
+         std::string(k == 0 ? "2e-12" : "-1e-12") + "\n";
+  s += "[wall]\nyoungs_modulus = 1e8\npoisson_ratio = 0.3\nfriction = 0.4\nyield_stress = 5e6\n"
+       "surface_energy = 0.05\nhamaker = 1e-19\nwet = true\n";
+  s += "[model]\nnormal = \"" + normal + "\"\ntangential = \"" + tangential + "\"\ncohesion = [" + list + "]\n";
+  if (named("capillary")) s += "[capillary]\nsurface_tension = 0.072\n";
+  if (named("lubrication")) s += "[lubrication]\nviscosity = 0.05\n";
+  if (named("van_der_waals")) s += "[van_der_waals]\ncutoff = 1e-5\n";
+  if (named("coulomb")) s += "[coulomb]\ncutoff = 6e-3\n";
+  return s;
+}
+
+std::vector<std::string> subset(unsigned mask) {
+  std::vector<std::string> e;
+  for (size_t k = 0; k < cohesiveEffects().size(); ++k)
+    if (mask & (1u << k)) e.push_back(cohesiveEffects()[k].name);
+  return e;
+}
+std::string joined(const std::vector<std::string>& e) {
+  std::string s;
+  for (const auto& x : e) s += "+" + x;
+  return s;
+}
+
+}  // namespace
+
+// Every admitted (normal, tangential) pair with every subset of the effects runs 30 steps of a
+// three-sphere box (a pair in contact, a sphere on a wall) and reports its model by name; the
+// refused combinations are refused by the parser with the law's reason, never by a list.
+class EveryCombination : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryCombination, RunsAShortSceneOrIsRefusedWithItsReason) {
+  const std::string normal = GetParam();
+  const std::string dir = tmp("runs_" + normal);
+  const std::string data = writeData(dir);
+  int ran = 0, refused = 0;
+  for (const LawInfo& t : tangentialLaws())
+    for (unsigned mask = 0; mask < (1u << cohesiveEffects().size()); ++mask) {
+      const std::vector<std::string> eff = subset(mask);
+      const std::string label = normal + "+" + t.name + joined(eff);
+      SCOPED_TRACE(label);
+      const std::string text = sceneText(data, normal, t.name, eff, 30);
+      const std::string why = refusal(normal, t.name, eff);
+      if (!why.empty()) {
+        try {
+          parseScene(text, label + ".toml");
+          ADD_FAILURE() << "not refused";
+        } catch (const SceneError& e) {
+          EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+          EXPECT_NE(std::string(e.what()).find("model."), std::string::npos) << e.what();  // the key
+        }
+        ++refused;
+        continue;
+      }
+      const Scene sc = parseScene(text, label + ".toml");
+      RunOptions opt;
+      opt.out_dir = dir + "/" + std::to_string(mask) + "_" + t.name;
+      opt.force = true;
+      opt.quiet = true;
+      ASSERT_NO_THROW(runScene(sc, opt));
+      std::ifstream in(opt.out_dir + "/summary.json");
+      const auto j = nlohmann::json::parse(in);
+      EXPECT_EQ(j["model"].get<std::string>(), label);
+      EXPECT_EQ(j["steps"].get<long>(), 30);
+      ++ran;
+    }
+  EXPECT_GT(ran, 0);
+  // thornton_yin admits thornton_ning only; van_der_waals does not run with thornton_ning.
+  const int n_eff = 1 << cohesiveEffects().size();
+  if (normal == "thornton_ning") EXPECT_EQ(refused, 4 * n_eff / 2);  // 4 tangential laws x the subsets with vdW
+  else EXPECT_EQ(refused, n_eff);                                     // thornton_yin x every subset
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(ModelSpace, EveryCombination, ::testing::ValuesIn(lawNames(normalLaws())),
+                         [](const auto& info) { return info.param; });
+
+// The effects compose: with Thornton + Mindlin, the force and torque each effect adds alone (its
+// set minus the empty set) add up, to rounding, to what any subset adds, on the pair A-B and on
+// C at the wall; and every effect adds something where it acts (coulomb has no wall image).
+TEST(ModelSpace, EffectsAddUpInEverySubsetAtAPairAndAtAWall) {
+  using Exec = Kokkos::DefaultHostExecutionSpace;
+  using M = Model<ThorntonNormal, MindlinTangential>;
+  const std::string dir = tmp("additive");
+  const unsigned all = (1u << cohesiveEffects().size()) - 1;
+  const Scene sc = parseScene(sceneText(writeData(dir), "thornton", "mindlin", subset(all), 1), "additive.toml");
+  const SceneSetup su = setupScene(sc);
+  const CohesionSet full = buildCohesion(sc);
+  ASSERT_EQ(full.mask, all);
+  // Force and torque on each particle after the constructor's force pass, by gid.
+  auto loads = [&](unsigned mask) {
+    CohesionSet cs = full;
+    cs.mask = mask;
+    Simulation<Exec, M> sim(su.init, su.domain, su.walls, su.materials, 2, su.params, buildModel<M>(sc), cs);
+    const auto& p = sim.particles();
+    auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.f);
+    auto t = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.t);
+    auto g = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
+    std::vector<double> out(18);
+    for (index_t i = 0; i < p.n; ++i)
+      for (int d = 0; d < 3; ++d) {
+        out[size_t(6 * g(i) + d)] = double(f(i, d));
+        out[size_t(6 * g(i) + 3 + d)] = double(t(i, d));
+      }
+    return out;
+  };
+  const std::vector<double> dry = loads(0);
+  std::vector<std::vector<double>> alone(cohesiveEffects().size());
+  double scale = 0;
+  for (size_t k = 0; k < alone.size(); ++k) {
+    alone[k] = loads(1u << k);
+    for (size_t q = 0; q < 18; ++q) {
+      alone[k][q] -= dry[q];
+      scale = std::max(scale, std::abs(alone[k][q]) + std::abs(dry[q]));
+    }
+    const std::string name = cohesiveEffects()[k].name;
+    auto mag = [&](size_t first) { return std::hypot(alone[k][first], alone[k][first + 1], alone[k][first + 2]); };
+    EXPECT_GT(mag(0), 0.0) << name << " adds nothing at the pair";
+    // C: the wall for capillary, lubrication and van der Waals; coulomb has no wall image, and
+    // acts on C through A and B (inside its 6 mm cut-off)
+    EXPECT_GT(mag(12), 0.0) << name << " adds nothing on C";
+  }
+  for (unsigned mask = 1; mask <= all; ++mask) {
+    const std::vector<double> got = loads(mask);
+    for (size_t q = 0; q < 18; ++q) {
+      double sum = dry[q];
+      for (size_t k = 0; k < alone.size(); ++k)
+        if (mask & (1u << k)) sum += alone[k][q];
+      EXPECT_NEAR(got[q], sum, 1e-12 * scale) << "subset " << joined(subset(mask)) << ", component " << q;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// A Scene built in code (not through the parser) that names a refused combination is refused
+// by runScene with the same reason, before any work.
+TEST(ModelSpace, RunSceneRefusesWhatTheRegistryRefuses) {
+  const std::string dir = tmp("refuse");
+  Scene sc = parseScene(sceneText(writeData(dir), "hertz", "mindlin", {}, 1), "refuse.toml");
+  sc.tangential = "thornton_yin";
+  RunOptions opt;
+  opt.out_dir = dir + "/out";
+  opt.quiet = true;
+  try {
+    runScene(sc, opt);
+    ADD_FAILURE() << "hertz + thornton_yin ran";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("requires model.normal = \"thornton_ning\""), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pull-off"), std::string::npos) << e.what();  // the law's reason
+  }
+  sc.normal = "thornton_ning";
+  sc.tangential = "mindlin";
+  sc.cohesion.van_der_waals = true;
+  EXPECT_THROW(runScene(sc, opt), SceneError);
+  fs::remove_all(dir);
+}
