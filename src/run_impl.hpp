@@ -4,6 +4,7 @@
 #include "drivers/box.hpp"
 #include "drivers/common.hpp"
 #include "drivers/impact.hpp"
+#include "drivers/probe.hpp"
 #include "drivers/shear_cell.hpp"
 #include "drivers/tumbler.hpp"
 
@@ -15,6 +16,7 @@ void runWith(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   if (scene.kind == SceneKind::Impact) runImpact<Exec, Model>(scene, su, opt);
   else if (scene.kind == SceneKind::Box) runBox<Exec, Model>(scene, su, opt);
   else if (scene.kind == SceneKind::ShearCell) runShearCell<Exec, Model>(scene, su, opt);
+  else if (scene.kind == SceneKind::Probe) runProbe<Exec, Model>(scene, su, opt);
   else runTumbler<Exec, Model>(scene, su, opt);
 }
 

@@ -91,7 +91,7 @@ void validateSpecies(Scene& s, const toml::table& root, const Reader& top) {
     if (plastic && !r.has("yield_stress"))
       r.missing("yield_stress", "a number > 0 Pa when " + normal_name);
     sp.yield_stress = r.real("yield_stress", plastic ? kPositive : kNonNegative, "Pa", 0.0);
-    if (s.kind == SceneKind::Impact && r.has("fraction"))
+    if ((s.kind == SceneKind::Impact || s.kind == SceneKind::Probe) && r.has("fraction"))
       r.reject("fraction", "species fractions are only used by kind = \"tumbler\" and \"shear_cell\"");
     sp.fraction = r.real("fraction", interval(0, true, 1, false), "", 1.0);
     readCohesionMaterial(s, r, sp.wet, sp.contact_angle_deg, sp.surface_energy, sp.hamaker);
@@ -269,6 +269,9 @@ void readInitial(Scene& s, const toml::table& root, const Reader& top) {
   if (s.kind == SceneKind::Impact)
     top.fail("initial", "table [initial] is not allowed when kind = \"impact\" (impacts place their own "
                         "one or two spheres); allowed with kind = \"tumbler\" or \"box\"");
+  if (s.kind == SceneKind::Probe)
+    top.fail("initial", "table [initial] is not allowed when kind = \"probe\" (the probe places its own two "
+                        "bodies, see [probe]); allowed with kind = \"tumbler\" or \"box\"");
   Reader r(s.source, t, "initial");
   if (s.kind == SceneKind::ShearCell) {
     const std::string why = "kind = \"shear_cell\" fills its own bed (shear_cell.bed_height, shear_cell.initial); "
@@ -359,26 +362,30 @@ Scene validate(const toml::table& root, const std::string& source) {
   s.source = source;
   Reader top(s.source, &root, "");
   if (root.empty())
-    top.missing("kind", "\"tumbler\", \"impact\", \"box\" or \"shear_cell\" (the file is empty)");
+    top.missing("kind", "\"tumbler\", \"impact\", \"box\", \"shear_cell\" or \"probe\" (the file is empty)");
   top.onlyKeys(kTopKeys);
-  const Keys kind_names = {"impact", "tumbler", "box", "shear_cell"};  // order = kinds
-  const SceneKind kinds[] = {SceneKind::Impact, SceneKind::Tumbler, SceneKind::Box, SceneKind::ShearCell};
+  const Keys kind_names = {"impact", "tumbler", "box", "shear_cell", "probe"};  // order = kinds
+  const SceneKind kinds[] = {SceneKind::Impact, SceneKind::Tumbler, SceneKind::Box, SceneKind::ShearCell,
+                             SceneKind::Probe};
   const std::size_t kind_index = top.choice("kind", kind_names);
   s.kind = kinds[kind_index];
   const bool tumbler = s.kind == SceneKind::Tumbler;
   const bool box = s.kind == SceneKind::Box;
   const bool shear = s.kind == SceneKind::ShearCell;
+  const bool probe = s.kind == SceneKind::Probe;
   const std::string& kind_name = kind_names[kind_index];
   const toml::table* tu = subTable(top, root, "tumbler", false, "");
   const toml::table* im = subTable(top, root, "impact", false, "");
   const toml::table* bx = subTable(top, root, "box", false, "");
   const toml::table* sc = subTable(top, root, "shear_cell", false, "");
+  const toml::table* pr = subTable(top, root, "probe", false, "");
   if (!(s.kind == SceneKind::Impact) && im)
     top.fail("impact", "table [impact] is not allowed when kind = \"" + kind_name + "\"");
   if (!tumbler && tu) top.fail("tumbler", "table [tumbler] is not allowed when kind = \"" + kind_name + "\"");
   if (!box && bx) top.fail("box", "table [box] is not allowed when kind = \"" + kind_name + "\"");
   if (!shear && sc)
     top.fail("shear_cell", "table [shear_cell] is not allowed when kind = \"" + kind_name + "\"");
+  if (!probe && pr) top.fail("probe", "table [probe] is not allowed when kind = \"" + kind_name + "\"");
 
   const toml::table* model = subTable(top, root, "model", true, " with keys normal, tangential");
   Reader m(s.source, model, "model");
@@ -405,7 +412,9 @@ Scene validate(const toml::table& root, const std::string& source) {
   if (shear && !r.has("duration"))
     r.missing("duration", "a number > 0 s when kind = \"shear_cell\" (the shearing time after "
                           "shear_cell.settle_time)");
-  if (!tumbler && !box) rs.duration = r.real("duration", kPositive, "s");
+  if (probe && r.has("duration"))
+    r.reject("duration", "kind = \"probe\" runs for the length of its path ([probe]); remove run.duration");
+  if (!tumbler && !box && !probe) rs.duration = r.real("duration", kPositive, "s");
   rs.snapshot_interval = r.real("snapshot_interval", kNonNegative, "s", 0.0);
   rs.series_interval = r.real("series_interval", kNonNegative, "s", 0.0);
   rs.skin = r.real("skin", interval(0, true, 1, false), "(fraction of the smallest diameter)", rs.skin);
@@ -434,6 +443,9 @@ Scene validate(const toml::table& root, const std::string& source) {
   } else if (shear) {
     if (!sc) top.missing("shear_cell", "a table [shear_cell] when kind = \"shear_cell\"");
     validateShearCell(s, sc, top, r);
+  } else if (probe) {
+    if (!pr) top.missing("probe", "a table [probe] when kind = \"probe\"");
+    validateProbe(s, pr, r);
   } else {
     if (!im) top.missing("impact", "a table [impact] when kind = \"impact\"");
     validateImpact(s, im);
@@ -455,11 +467,13 @@ Scene validate(const toml::table& root, const std::string& source) {
   // beads and side walls need a material.
   const bool box_walls = box && !(s.box.periodic[0] && s.box.periodic[1] && s.box.periodic[2]);
   const bool need_wall =
-      tumbler || shear || box_walls || (s.kind == SceneKind::Impact && s.impact.target == "plane");
+      tumbler || shear || box_walls || (s.kind == SceneKind::Impact && s.impact.target == "plane") ||
+      (probe && s.probe.partner == "plane");
   const toml::table* wall = subTable(top, root, "wall", need_wall,
                                      tumbler ? " (the drum wall)"
                                      : shear ? " (the shear cell's floor, lid, their beads and the side walls)"
                                      : box   ? " (the box walls of the non-periodic axes)"
+                                     : probe ? " (the probe's partner plane)"
                                              : " (the target plane)");
   if (wall) {
     Reader w(s.source, wall, "wall");

@@ -159,7 +159,28 @@ struct ShearCellSpec {
   double max_duration = 0;           ///< the cap of an until_stationary run: shearing time [s]
 };
 
-enum class SceneKind { Impact, Tumbler, Box, ShearCell };
+/// [probe] (kind = "probe"): a pair of bodies, a moving particle and a partner (a fixed particle
+/// or a plane wall), driven kinematically along a prescribed path of separation (approach, hold,
+/// optional tangential loop, retraction) while the contact force is recorded against gap and
+/// tangential displacement (src/drivers/probe.hpp, src/analysis/probe.hpp, docs/probe.md).
+/// Exactly one of max_overlap (> 0: the turning point is an overlap) or min_gap (>= 0: a gap).
+struct ProbeSpec {
+  std::string partner = "particle";    ///< "particle" (a fixed sphere) or "plane" (a plane wall)
+  int species = 0;                     ///< species index of the moving particle
+  int partner_species = 0;             ///< species index of the fixed particle (partner = "particle")
+  double start_gap = 0;                ///< surface gap where the approach starts [m]
+  double max_overlap = 0;              ///< turning point as an overlap [m] (0 when min_gap is given)
+  double min_gap = -1;                 ///< turning point as a gap [m] (< 0 when max_overlap is given)
+  double approach_speed = 0;           ///< normal speed while approaching [m/s]
+  double hold_time = 0;                ///< time held at the turning point before the tangential loop [s]
+  double tangential_displacement = 0;  ///< amplitude A of the loop 0 -> +A -> -A -> +A [m] (0 = none)
+  double tangential_speed = 0;         ///< tangential speed along the loop [m/s] (> 0 when A > 0)
+  double retract_speed = 0;            ///< normal speed while retracting [m/s] (default approach_speed)
+  double retract_gap = 0;              ///< surface gap where the retraction ends [m]
+  int samples = 2000;                  ///< rows written to probe.csv / the HDF5 table (every step is analysed)
+};
+
+enum class SceneKind { Impact, Tumbler, Box, ShearCell, Probe };
 
 struct Scene {
   std::string source;   ///< file the scene came from (for messages)
@@ -175,6 +196,7 @@ struct Scene {
   ImpactSpec impact;
   BoxSpec box;
   ShearCellSpec shear;  ///< [shear_cell]
+  ProbeSpec probe;      ///< [probe]
   InitialSpec initial;
   /// The particles of initial.lammps_data, read and checked while parsing (null without one).
   /// Species radius/density are then the largest radius / mean density of that type's atoms.

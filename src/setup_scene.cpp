@@ -6,6 +6,7 @@
 #include "insertion.hpp"
 #include "io/lammps_data.hpp"
 #include "relax_overlaps.hpp"
+#include "scene/probe_setup.hpp"
 
 #include <cstdio>
 #include <numeric>
@@ -273,8 +274,9 @@ SceneSetup setupScene(const Scene& s) {
   if (s.kind == SceneKind::Impact) setupImpact(s, out);
   else if (s.kind == SceneKind::Box) setupBox(s, out);
   else if (shear) setupShearCell(s, out);
+  else if (s.kind == SceneKind::Probe) setupProbe(s, out);
   else setupTumbler(s, out);
-  if (s.kind != SceneKind::Impact) checkInitialOverlaps(s, out);
+  if (s.kind != SceneKind::Impact && s.kind != SceneKind::Probe) checkInitialOverlaps(s, out);
   double rmin = 1e300;
   if (s.data)  // the smallest radius actually present
     for (double r : s.data->radius) rmin = std::min(rmin, r);

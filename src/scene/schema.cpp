@@ -12,7 +12,7 @@ namespace dem::scene_detail {
 // The schema: allowed keys per table. Parser and --set both use these lists.
 const Keys kTopKeys = {"kind",    "run",         "species",       "wall",    "model",   "tumbler",
                        "impact",  "capillary",   "lubrication",   "van_der_waals", "coulomb",
-                       "adhesion", "box",     "initial",     "shear_cell"};
+                       "adhesion", "box",     "initial",     "shear_cell", "probe"};
 const Keys kRunKeys = {"dt_fraction", "dt", "max_impact_speed", "duration", "snapshot_interval",
                        "series_interval", "skin", "reorder_every", "seed", "gravity",
                        "png_each_snapshot", "checkpoint_interval", "checkpoint_wall_interval"};
@@ -51,6 +51,7 @@ const Keys* tableKeys(const std::string& table) {
   if (table == "box") return &kBoxKeys;
   if (table == "initial") return &kInitialKeys;
   if (table == "shear_cell") return &kShearCellKeys;
+  if (table == "probe") return &kProbeKeys;
   return nullptr;
 }
 

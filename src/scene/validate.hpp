@@ -51,4 +51,11 @@ void checkSpeciesMix(const Scene& s, const Reader& top, const std::string& kind)
 /// run.gravity already read; `run` is the [run] Reader (run.gravity is refused through it).
 void validateShearCell(Scene& s, const toml::table* t, const Reader& top, const Reader& run);
 
+/// The keys of [probe] (src/scene/probe_keys.cpp); also the --set schema of that table.
+extern const Keys kProbeKeys;
+
+/// [probe] (kind = "probe"), read into s.probe. Needs the species already read; switches
+/// run.gravity off (and refuses it through `run`, the [run] Reader, when given).
+void validateProbe(Scene& s, const toml::table* t, const Reader& run);
+
 }  // namespace dem::scene_detail
