@@ -183,7 +183,9 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["max_overlap"] = an.max_overlap;
   j["rows"] = rows.size();
   j["wall_seconds"] = prog.elapsed();
-  j["files"] = {{"csv", "probe.csv"}, {"snapshots", "particles.h5"}, {"tables", "particles.h5:/probe"}};
+  hs.writeData(opt.out_dir + "/final.data", su, ns, finalTitle(scene, sim.stepCount(), sim.time()));
+  j["files"] = {{"csv", "probe.csv"}, {"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"},
+                {"tables", "particles.h5:/probe"}, {"final_data", "final.data"}};
   for (const std::string& fig : figures) j["files"][fig.substr(0, fig.find('.')) + "_plot"] = fig;
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet) {
