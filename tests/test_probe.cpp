@@ -381,7 +381,7 @@ TEST(Probe, PathPhasesFollowTheEquationsOfDocsProbe) {
   const dem::ProbePath path(p);
   const double T1 = 3e-6 / 1e-3, T2 = T1 + 1e-3, T3 = T2 + 1e-3, T4 = T3 + 2e-3, T5 = T4 + 2e-3, T6 = T5 + 6e-6 / 2e-3;
   EXPECT_DOUBLE_EQ(path.duration(), T6);
-  EXPECT_DOUBLE_EQ(path.at(0.5 * T1).gap, 2e-6 - 1e-3 * 0.5 * T1);
+  EXPECT_NEAR(path.at(0.5 * T1).gap, 2e-6 - 1e-3 * 0.5 * T1, 1e-18);
   EXPECT_EQ(path.at(0.5 * (T1 + T2)).phase, dem::ProbePhase::Hold);
   EXPECT_DOUBLE_EQ(path.at(0.5 * (T1 + T2)).gap, -1e-6);
   EXPECT_NEAR(path.at(T2 + 0.5e-3).u, 0.5e-7, 1e-20);
@@ -389,7 +389,7 @@ TEST(Probe, PathPhasesFollowTheEquationsOfDocsProbe) {
   EXPECT_NEAR(path.at(T3 + 1e-3).u, 0.0, 1e-20);
   EXPECT_NEAR(path.at(T4 + 0.5e-3).u, -0.5e-7, 1e-20);
   EXPECT_EQ(path.at(T5 + 1e-3).phase, dem::ProbePhase::Retract);
-  EXPECT_DOUBLE_EQ(path.at(T5 + 1e-3).gap, -1e-6 + 2e-3 * 1e-3);
+  EXPECT_NEAR(path.at(T5 + 1e-3).gap, -1e-6 + 2e-3 * 1e-3, 1e-18);  // t - T5 rounds
   EXPECT_DOUBLE_EQ(path.at(2 * T6).gap, 5e-6) << "the path stays at the retract gap after its end";
   EXPECT_DOUBLE_EQ(path.at(2 * T6).u, 1e-7);
 }

@@ -39,6 +39,7 @@ namespace dem {
 template <class Exec, class Model>
 void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   const Model model = buildModel<Model>(scene);
+  const std::string model_name = Model::name();  // the one use of the model's name (as impact.hpp)
   const ProbeSpec& ps = scene.probe;
   const bool plane = ps.partner == "plane";
   const int ns = int(scene.species.size());
@@ -143,7 +144,7 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
     writer.writeTable(std::string("probe/") + cols[c], col, 1, {cols[c]});
   }
   const bool loop = ps.tangential_displacement > 0;
-  const std::vector<std::string> figures = drawProbeFigures(opt.out_dir, rows, Model::name(), loop);
+  const std::vector<std::string> figures = drawProbeFigures(opt.out_dir, rows, model_name, loop);
 
   const ProbeAnalysis an = analyzeProbe(samples);
   auto opt_json = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
@@ -151,7 +152,7 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["scene"] = scene.source;
   j["kind"] = "probe";
   j["backend"] = backendName(opt.backend);
-  j["model"] = Model::name();
+  j["model"] = model_name;
   j["dt"] = sim.dt();
   j["steps"] = sim.stepCount();
   j["simulated_time"] = sim.time();
@@ -195,7 +196,7 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
       return v ? std::string(b) : std::string("none");
     };
     std::fprintf(stderr, "[dem] probe done (%s, %ld steps): max attraction %s N, pull-off %s N, rupture gap %s m -> %s/summary.json\n",
-                 Model::name().c_str(), sim.stepCount(), txt(an.max_attraction).c_str(), txt(an.pull_off_force).c_str(),
+                 model_name.c_str(), sim.stepCount(), txt(an.max_attraction).c_str(), txt(an.pull_off_force).c_str(),
                  txt(an.rupture_gap).c_str(), opt.out_dir.c_str());
   }
 }
