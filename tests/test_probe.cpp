@@ -241,8 +241,8 @@ TEST(Probe, CapillaryBridgeForceAndRuptureGap) {
   const double F0 = 2 * kPi * kCR * kCGamma * std::cos(theta);
   EXPECT_LT(-first->Fn, F0);
   EXPECT_GT(-first->Fn, 0.965 * F0);
-  // Pull-off (the largest tension while retracting) is the bridge at the smallest gap reached
-  // outside the solid contact, hence below F0 too and at a gap within a few steps of contact.
+  // Pull-off (the largest tension while retracting) is F(0) less the last, nearly vanished Hertz
+  // repulsion of the closing contact (it is met a step or two before the gap opens): below F0 too.
   EXPECT_LT(j["pull_off_force"].get<double>(), F0);
   EXPECT_GT(j["pull_off_force"].get<double>(), 0.965 * F0);
 }
