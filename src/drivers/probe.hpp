@@ -38,8 +38,6 @@ namespace dem {
 
 template <class Exec, class Model>
 void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
-  const Model model = buildModel<Model>(scene);
-  const std::string model_name = Model::name();  // the one use of the model's name (as impact.hpp)
   const ProbeSpec& ps = scene.probe;
   const bool plane = ps.partner == "plane";
   const int ns = int(scene.species.size());
@@ -47,11 +45,13 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   const double rb = plane ? 0.0 : scene.species[size_t(ps.partner_species)].radius;
   const PairInfo pair = plane ? PairInfo{ps.species, ns, real(ra), real(0)}
                               : PairInfo{ps.species, ps.partner_species, real(ra), real(rb)};
-  const double range = double(model.range(pair));
+  Simulation<Exec, Model> sim(su.init, su.domain, su.walls, su.materials, ns, su.params, buildModel<Model>(scene),
+                              buildCohesion(scene));
+  const std::string model_name = sim.modelName();
+  const double range = sim.range(pair);  // the laws' own bound: what the contact detection uses too
   const double dt = su.params.dt;
   checkProbeSpeeds(scene, dt, range);  // before any output: a refused path writes nothing
 
-  Simulation<Exec, Model> sim(su.init, su.domain, su.walls, su.materials, ns, su.params, model);
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Simulation<Exec, Model>> hs(sim.particles());
   hs.pull(sim.particles());
