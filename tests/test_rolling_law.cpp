@@ -25,6 +25,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <type_traits>
@@ -322,25 +323,30 @@ TEST(RollingLaw, EpsdComesToRestOnASlopeBelowItsRollingAngle) {
     for (double w : r.w_max) std::printf(" %.2e", w);
     std::printf("\n  spring torque %.9g N m, static m g R sin(alpha) = %.9g; max |M_k|/M_m = %.4f; x = %.4g m\n",
                 -r.Mk, M_static, r.max_spring_over, r.x_end);
+    // Resolution of the incremental spring: below w_res the increment k_r w dt is lost in the rounding
+    // of M_k (single precision: ~5e-7 rad/s here; double: ~1e-15), so a creep up to w_res is allowed.
+    const double w_res = 2 * std::numeric_limits<real>::epsilon() * M_static / (kr * dt);
+    const double T_run = 10 * 2000 * dt;
     // The angular velocity amplitude decays (damped oscillation, no chatter) ...
     for (size_t k = 1; k < r.w_max.size(); ++k)
-      if (r.w_max[k - 1] > 1e-12) {
+      if (r.w_max[k - 1] > 10 * w_res) {
         EXPECT_LT(r.w_max[k], r.w_max[k - 1]) << "window " << k;
       }
-    EXPECT_LT(r.w_max.back(), (kDouble ? 1e-8 : 1e-4) * r.w_max.front());
+    EXPECT_LT(r.w_max.back(), std::max(1e-8 * r.w_max.front(), w_res));
     // ... the spring holds the static torque ...
     EXPECT_NEAR(-r.Mk, M_static, kSteady * M_static);
     // ... and the sphere stays where it stopped.
-    EXPECT_NEAR(r.x_end, r.x_mid, kSteady * kR * M_static / kr);
+    const double x_s = kR * M_static / kr;  // elastic rest rotation times R
+    EXPECT_NEAR(r.x_end, r.x_mid, kSteady * x_s + w_res * kR * T_run / 2);
     EXPECT_LE(r.max_spring_over, 1 + kEval);
     if (ratio == 0.5) {
       // Never mobilised (peak 1.37 x static < M_m): the rest rotation is the elastic M_static / k_r.
       EXPECT_LT(r.max_spring_over, 1.0);
-      EXPECT_NEAR(r.x_end, kR * M_static / kr, kSteady * kR * M_static / kr);
+      EXPECT_NEAR(r.x_end, x_s, kSteady * x_s + w_res * kR * T_run);
     } else {
       // The first swing overshoots M_m (undamped peak 2 x static): plastic rolling, then rest anyway.
       EXPECT_NEAR(r.max_spring_over, 1.0, kEval);
-      EXPECT_GT(r.x_end, kR * M_static / kr);
+      EXPECT_GT(r.x_end, x_s);
     }
   }
 }
@@ -502,12 +508,23 @@ TEST(RollingLaw, DegenerateInputGivesFiniteOrZeroTorque) {
       s.w_rel = v3(0, 0, 50);
       EXPECT_EQ(norm2(ConstantTorqueRolling::torqueFor(real(0.1), s)), real(0));
       EXPECT_EQ(norm2(EpsdRolling::torqueFor(real(0.1), real(0.3), s, h)), real(0));
-      // Tiny w: finite, below the limit, along -w.
-      s.w_rel = v3(1e-30, 0, 0);
-      const Vec3 T = ConstantTorqueRolling::torqueFor(real(0.1), s);
-      EXPECT_TRUE(finite(T));
-      EXPECT_LE(double(T.x), 0.0);
-      EXPECT_LE(double(std::abs(T.x)), 0.1 * 1e-3 * (1 + kEval));
+      // Tiny w, subnormal included: finite, below the limit, against w.
+      for (const real tiny : {real(1e-30), std::numeric_limits<real>::denorm_min() * 8}) {
+        s.w_rel = {tiny, 0, 0};
+        const Vec3 T = ConstantTorqueRolling::torqueFor(real(0.1), s);
+        EXPECT_TRUE(finite(T));
+        EXPECT_LE(double(T.x), 0.0);
+        EXPECT_LE(double(std::abs(T.x)), 0.1 * 1e-3 * (1 + kEval));
+        if (I_r == real(0) || dt == real(0)) {  // bare sign: the full limit
+          EXPECT_NEAR(double(T.x), -1e-4, kEval * 1e-4);
+        }
+        EpsdRolling::History ht{{0, 0, tiny}};  // a subnormal spring torque (along n: rotated away)
+        const Vec3 Mt = EpsdRolling::torqueFor(real(0.1), real(0.3), s, ht);
+        EXPECT_TRUE(finite(Mt) && finite(ht.Mk));
+        EXPECT_LE(double(norm(ht.Mk)), 1e-4 * (1 + kEval));
+        ht.Mk = {0, tiny, 0};
+        EXPECT_TRUE(finite(EpsdRolling::torqueFor(real(0.1), real(0.3), s, ht)) && finite(ht.Mk));
+      }
     }
   s.I_r = real(kJ);
   s.dt = real(1e-6);

@@ -47,6 +47,12 @@
 //    plane sqrt(k_r / I_r) = 1.27 mu_r sqrt(kn / m), below the normal contact frequency for mu_r < 0.8,
 //    so the normal law's time step suffices.
 //
+// Both laws return a finite torque for any finite input (norms and directions are taken with
+// rollingNorm / rollingUnit, which, unlike detail::safeNorm / safeUnit, also handle subnormal vectors).
+// In single precision the incremental spring cannot resolve increments k_r |omega_r| dt below about
+// eps |M_k| (eps = 1.2e-7): a resting contact may creep at up to ~2 eps |M_k| / (k_r dt) (measured in the
+// tests: ~1e-7 rad/s for a 1 mm bead with dt = 1 us).
+//
 // Per-pair coefficients: mu_r[si][sj] (and eta_r[si][sj] for epsd), index n_species = the wall, built on
 // the host from per-species values by the ARITHMETIC MEAN, x_ij = (x_i + x_j)/2 (the wall's own value
 // for species-wall pairs). Rationale: mu_r R_r is the lever arm by which the normal force's centre is
@@ -76,6 +82,32 @@ struct RollingState {
 };
 
 namespace detail {
+/// |v| for any finite v, subnormal components included (detail::safeNorm divides by the largest
+/// component, whose reciprocal overflows when it is subnormal: NaN). Non-finite v gives a non-finite
+/// result.
+KOKKOS_INLINE_FUNCTION real rollingNorm(Vec3 v) {
+  real s = math::max(math::abs(v.x), math::max(math::abs(v.y), math::abs(v.z)));
+  if (!(s > real(0)) || !math::isfinite(s)) return s;
+  const real n2 = norm2(v);
+  if (n2 > kNorm2Lo && n2 < kNorm2Hi) return math::sqrt(n2);
+  constexpr real kUp = real(18446744073709551616.0);  // 2^64, exact; 1/s stays finite after it
+  const bool tiny = s < real(1) / kUp;
+  if (tiny) {
+    v = v * kUp;
+    s = s * kUp;
+  }
+  const real r = s * norm(v * (real(1) / s));
+  return tiny ? r * (real(1) / kUp) : r;
+}
+/// v / |v| for finite non-zero v (subnormal included); zero otherwise.
+KOKKOS_INLINE_FUNCTION Vec3 rollingUnit(Vec3 v) {
+  const real s = math::max(math::abs(v.x), math::max(math::abs(v.y), math::abs(v.z)));
+  if (!(s > real(0)) || !math::isfinite(s)) return zero3();
+  constexpr real kUp = real(18446744073709551616.0);
+  const Vec3 w = s < real(1) / kUp ? v * kUp : v;
+  const Vec3 u = w * (real(1) / math::max(math::abs(w.x), math::max(math::abs(w.y), math::abs(w.z))));
+  return u * (real(1) / norm(u));
+}
 /// Rolling radius R_i R_j / (R_i + R_j); Rj <= 0 means a wall (infinite radius): R_i.
 KOKKOS_INLINE_FUNCTION real rollingRadius(real Ri, real Rj) {
   if (!(Rj > real(0))) return Ri;
@@ -115,11 +147,12 @@ struct ConstantTorqueRolling {
     const real Mm = mu * s.R_star * s.Fn;
     if (!(Mm > real(0))) return zero3();
     const Vec3 w = tangential(s.w_rel, s.n);
-    const real wn = detail::safeNorm(w);
-    if (!(wn > real(0)) || !math::isfinite(wn)) return -Mm * detail::safeUnit(w);
+    const real wn = detail::rollingNorm(w);
+    if (!(wn > real(0)) || !math::isfinite(wn)) return zero3();  // at rest (or no direction): no torque
     const bool capped = s.I_r > real(0) && s.dt > real(0);
     const real wc = capped ? Mm * s.dt / s.I_r : real(0);  // regularisation scale omega_c
-    return w * (-Mm / math::max(wn, wc));
+    if (wn > wc) return -Mm * detail::rollingUnit(w);     // the model A torque
+    return w * (-s.I_r / s.dt);                            // below omega_c: -I_r omega_r / dt
   }
 
   KOKKOS_INLINE_FUNCTION Vec3 torque(int si, int sj, const RollingState& s, History&) const {
@@ -158,10 +191,13 @@ struct EpsdRolling {
     const Vec3 w = tangential(s.w_rel, s.n);
     const real kr = stiffness(mu, math::max(s.kn, real(0)), s.R_star);
     const Vec3 trial = detail::rotateOntoPlane(h.Mk, s.n) - (kr * s.dt) * w;
-    const real T = detail::safeNorm(trial);
+    const real T = detail::rollingNorm(trial);
     const bool full = !(T < Mm);  // full mobilisation: spring at its limit, no damping
     Vec3 Mk = trial;
-    if (full) Mk = math::isfinite(T) ? (trial / T) * Mm : -Mm * detail::safeUnit(w);
+    if (full) {  // truncate, keeping the direction (or, if the trial overflowed, against the rolling)
+      const Vec3 e = math::isfinite(T) ? detail::rollingUnit(trial) : -detail::rollingUnit(w);
+      Mk = Mm * e;
+    }
     h.Mk = Mk;
     if (full) return Mk;
     const real Cr = eta * real(2) * math::sqrt(math::max(s.I_r, real(0)) * kr);
