@@ -6,9 +6,9 @@
 //
 // Shared definitions (both laws):
 //  * omega_r = (w_i - w_j) - ((w_i - w_j).n) n : the ROLLING part of the relative angular velocity,
-//    i.e. perpendicular to the contact normal n. Ai et al. write omega_rel = w_i - w_j (their tests are
-//    effectively planar, where the two coincide); in 3-D the component along n is twisting (torsion),
-//    which a rolling law must not resist, so it is removed here. The returned torque is perpendicular
+//    i.e. perpendicular to the contact normal n. Ai et al. write the relative angular velocity
+//    w_i - w_j; in 3-D its component along n is twisting (torsion), which a rolling law must not resist,
+//    so only the rolling part is kept here (the two coincide in planar motion). The returned torque is perpendicular
 //    to n and acts on i; the partner j receives -M (a pure couple: no force, and the pair's angular
 //    momentum is conserved).
 //  * R_r = R_i R_j / (R_i + R_j), the rolling radius (Ai et al.'s choice); wall (R_j -> infinity): R_r = R_i.
@@ -17,7 +17,8 @@
 //  * M_m = mu_r R_r Fn, the limiting rolling torque. Fn <= 0 (no load, or adhesive tension) gives no
 //    rolling resistance and clears the history.
 //
-// ConstantTorqueRolling ("constant_torque", Ai et al. model A; Zhou et al. 1999 and others):
+// ConstantTorqueRolling ("constant_torque", Ai et al. model A, after Zhou et al., Physica A 269
+// (1999) 536, and others):
 //      M = -M_m omega_r / |omega_r|
 //    Regularisation (no division by zero, no torque at omega_r = 0): the unit vector is replaced by
 //      omega_r / max(|omega_r|, omega_c),   omega_c = M_m dt / I_r,
@@ -25,13 +26,14 @@
 //    rolling velocity in one step than there is (for an isolated contact). A sphere rolling on a plane
 //    therefore stops in finite time with omega exactly 0 instead of chattering. I_r <= 0 or dt <= 0
 //    falls back to the bare sign (omega_c = 0; exactly zero torque at omega_r = 0 only).
-//    Consequence, inherent to model A (Ai et al. sec. 2.1, 4.2): the torque does not depend on the
+//    Consequence, inherent to model A (Ai et al.'s main criticism of it): the torque does not depend on the
 //    rotation history, so it cannot hold a static torque without motion. Under a driving torque T below
 //    M_m (a sphere on a slope below its rolling angle) the regularised law creeps at the steady
 //    omega_r = T dt / I_r (vanishing with dt, but never zero); the bare sign law oscillates about
 //    omega_r = 0 with an amplitude ~ M_m dt / I_r. Both are measured in tests/test_rolling_law.cpp.
 //
-// EpsdRolling ("epsd", elastic-plastic spring-dashpot, Ai et al. model C; Iwashita & Oda 1998):
+// EpsdRolling ("epsd", elastic-plastic spring-dashpot, Ai et al. model C, after Iwashita & Oda,
+// J. Eng. Mech. 124 (1998) 285):
 //      M = M_k + M_d
 //      M_k <- R(M_k) - k_r omega_r dt,  |M_k| <= M_m   (spring, truncated at M_m: full mobilisation)
 //      k_r = 2.25 kn mu_r^2 R_r^2                        (Ai et al.'s choice)
@@ -173,7 +175,7 @@ struct EpsdRolling {
   };
 
   real mu_r[kMaxPairs][kMaxPairs] = {};   ///< rolling friction coefficient per pair [-]; index n_species = wall
-  real eta_r[kMaxPairs][kMaxPairs] = {};  ///< rolling damping ratio per pair [-] (Ai et al. use 0.3)
+  real eta_r[kMaxPairs][kMaxPairs] = {};  ///< rolling damping ratio per pair [-] (0.3 is a common choice)
 
   /// Rolling stiffness k_r = 2.25 kn mu_r^2 R_r^2 [N m/rad] (Ai et al. 2011).
   KOKKOS_INLINE_FUNCTION static real stiffness(real mu, real kn, real R) {
