@@ -55,7 +55,9 @@ constexpr double kR = 1e-3;
 const double kMass = 4.0 / 3.0 * M_PI * kR * kR * kR * 2500.0;
 const double kI = 0.4 * kMass * kR * kR;   // solid sphere
 const double kJ = kI + kMass * kR * kR;    // about the contact point: (7/5) m R^2
-constexpr double kKn = 1e5;                // normal stiffness [N/m] (Hertz 2 E* a for a mm glass bead at ~1e-7 m overlap)
+// Normal stiffness [N/m]: about the Hertz tangent stiffness 2 E* a of this bead resting under its own
+// weight on glass (E* ~ 33 GPa, Fn ~ 1e-4 N: alpha ~ 1.7e-9 m, a ~ 1.3 um).
+constexpr double kKn = 1e5;
 
 Vec3 v3(double x, double y, double z) { return {real(x), real(y), real(z)}; }
 
@@ -490,7 +492,9 @@ TEST(RollingLaw, DegenerateInputGivesFiniteOrZeroTorque) {
   s.kn = real(kKn);
   s.I_r = real(kJ);
   s.dt = real(1e-6);
-  auto finite = [](Vec3 v) { return std::isfinite(double(v.x)) && std::isfinite(double(v.y)) && std::isfinite(double(v.z)); };
+  auto finite = [](Vec3 v) {
+    return std::isfinite(double(v.x)) && std::isfinite(double(v.y)) && std::isfinite(double(v.z));
+  };
   // Zero angular velocity: exactly no torque (model A), and only the stored spring (model C).
   for (const real I_r : {real(kJ), real(0)})
     for (const real dt : {real(1e-6), real(0)}) {

@@ -75,7 +75,7 @@ namespace dem {
 /// What a rolling law sees of a contact, filled by the engine each step.
 struct RollingState {
   Vec3 n = {0, 0, 1};        ///< unit normal i -> j (particle -> wall)
-  Vec3 w_rel = {0, 0, 0};    ///< w_i - w_j [rad/s] (wall: w_i - wall's angular velocity); the law keeps the rolling part
+  Vec3 w_rel = {0, 0, 0};    ///< w_i - w_j [rad/s] (wall: w_i - the wall's); the law keeps the rolling part
   real R_star = 0;           ///< rolling radius R_i R_j/(R_i + R_j); wall: R_i [m]
   real Fn = 0;               ///< normal force magnitude on i, repulsive > 0 [N]
   real kn = 0;               ///< normal stiffness dFn/dalpha at the current overlap [N/m] (epsd only)
