@@ -7,7 +7,6 @@
 #include <Kokkos_Core.hpp>
 #include <type_traits>
 
-#include "dem/cohesion_set.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
 #include "dem/history_store.hpp"
@@ -15,6 +14,8 @@
 #include "dem/model.hpp"
 #include "dem/particles.hpp"
 #include "dem/walls.hpp"
+#include "kernels/effects.hpp"
+#include "kernels/pair_geometry.hpp"
 
 namespace dem {
 
@@ -40,87 +41,6 @@ struct SlotForces {
     tj = Kokkos::View<real* [3], MemSpace>("dem::SlotForces::tj", cap);
   }
 };
-
-/// Geometry and kinematics of the pair (i, j) as the laws see it, from the minimum-image
-/// separation d = x_j - x_i. `ai`, `aj` are lever arms. Selects, no branches (it serves the
-/// vectorised pair pass as well as the scalar one).
-template <class P>
-KOKKOS_FORCEINLINE_FUNCTION ContactState contactFromSeparation(const P& p, const Vec3 d, index_t i, index_t j,
-                                                               real dt, real& ai, real& aj) {
-  const real dist = norm(d);
-  const real ri = p.radius(i), rj = p.radius(j);
-  ContactState c;
-  // Coincident centres: any direction is a valid normal; pick +x deterministically.
-  const bool apart = dist > real(0);
-  const Vec3 u = d / (apart ? dist : real(1));
-  c.n = {apart ? u.x : real(1), apart ? u.y : real(0), apart ? u.z : real(0)};
-  c.overlap = ri + rj - dist;
-  ai = ri - real(0.5) * c.overlap;
-  aj = rj - real(0.5) * c.overlap;
-  const Vec3 vi = load3(p.v, i), vj = load3(p.v, j);
-  const Vec3 wi = load3(p.w, i), wj = load3(p.w, j);
-  const Vec3 vrel = (vi + cross(wi, ai * c.n)) - (vj + cross(wj, -aj * c.n));
-  c.overlap_rate = dot(vi - vj, c.n);
-  c.vt = tangential(vrel, c.n);
-  c.R_star = ri * rj / (ri + rj);
-  const real mi = p.mass(i), mj = p.mass(j);
-  c.m_star = mi * mj / (mi + mj);
-  c.dt = dt;
-  return c;
-}
-
-/// contactFromSeparation() with the Domain's minimum image.
-template <class P>
-KOKKOS_FORCEINLINE_FUNCTION ContactState pairState(const P& p, const Domain& dom, index_t i, index_t j,
-                                                   real dt, real& ai, real& aj) {
-  const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
-  const double xj[3] = {p.x(j, 0), p.x(j, 1), p.x(j, 2)};
-  return contactFromSeparation(p, dom.separation(xi, xj), i, j, dt, ai, aj);
-}
-
-/// The minimum image of Domain::separation without branches, for the vectorised pair pass: per
-/// axis the period L and half-period hL, hL = inf on a non-periodic axis (no shift applies). One
-/// shift is what the engine needs (positions are wrapped at every rebuild and move less than the
-/// skin in between); a pair still farther than hL after it counts as a failure and the caller
-/// evaluates it through Domain::separation.
-struct PairImage {
-  double L[3], hL[3];
-  KOKKOS_FORCEINLINE_FUNCTION explicit PairImage(const Domain& dom) {
-    for (int k = 0; k < 3; ++k) {
-      L[k] = dom.periodic[k] ? dom.hi[k] - dom.lo[k] : 0.0;
-      hL[k] = dom.periodic[k] ? 0.5 * (dom.hi[k] - dom.lo[k]) : __builtin_inf();
-    }
-  }
-  KOKKOS_FORCEINLINE_FUNCTION Vec3 separation(const double a[3], const double b[3], FastStatus& st) const {
-    double d[3];
-    for (int k = 0; k < 3; ++k) {
-      const double r = b[k] - a[k];
-      const double r1 = r > hL[k] ? r - L[k] : (r < -hL[k] ? r + L[k] : r);
-      st.require(!((r1 > hL[k]) | (r1 < -hL[k])));
-      d[k] = r1;
-    }
-    return {real(d[0]), real(d[1]), real(d[2])};
-  }
-};
-
-/// pairState() without branches (the vectorised pair pass): the one-shift PairImage.
-template <class P>
-KOKKOS_FORCEINLINE_FUNCTION ContactState pairStateFast(const P& p, const PairImage& img, index_t i, index_t j,
-                                                       real dt, real& ai, real& aj, FastStatus& st) {
-  const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
-  const double xj[3] = {p.x(j, 0), p.x(j, 1), p.x(j, 2)};
-  return contactFromSeparation(p, img.separation(xi, xj, st), i, j, dt, ai, aj);
-}
-
-/// A slot's outputs: force on i, torques on i and j (lever arms ai, aj along n).
-template <class FV>
-KOKKOS_FORCEINLINE_FUNCTION void storeSlot(const FV& of, const FV& oti, const FV& otj, index_t s, Vec3 n,
-                                           const ContactForce& cf, real ai, real aj) {
-  const Vec3 nxFt = cross(n, cf.Ft);
-  store3(of, s, cf.Ft - cf.Fn * n);
-  store3(oti, s, ai * nxFt);
-  store3(otj, s, aj * nxFt);
-}
 
 /// One slot of the pair pass through the laws' branch-free forms (Model::has_fast_path).
 /// Writes the slot's forces and new history, or, where a law or the image gave up, leaves the
@@ -167,43 +87,19 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlot(const P& pt, const Domain& dom, const 
   storeSlot(of, oti, otj, s, c.n, cf, ai, aj);
 }
 
-/// Adds the named cohesive effects of slot s to its outputs (a slot with no cohesive force is
-/// left untouched, bit for bit). `h` is the cohesion history store: read and written only when a
-/// named effect keeps a history (it is not allocated otherwise).
-template <class P, class IV, class CH, class FV>
-KOKKOS_FORCEINLINE_FUNCTION void pairSlotCohesion(const P& pt, const Domain& dom, const CohesionSet& coh, real dt,
-                                                  const IV& first, const IV& second, const CH& h, const FV& of,
-                                                  const FV& oti, const FV& otj, index_t s) {
-  const index_t i = first(s), j = second(s);
-  real ai, aj;
-  const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
-  const bool keep = coh.keepsHistory();
-  typename CohesionSet::History hs{};
-  if (keep) hs = h.load(s);
-  const ContactForce g = coh.force(PairInfo{pt.species(i), pt.species(j), pt.radius(i), pt.radius(j)}, c, hs);
-  if (keep) h.store(s, hs);
-  if (g.Fn == real(0) && g.Ft.x == real(0) && g.Ft.y == real(0) && g.Ft.z == real(0)) return;
-  const Vec3 nxG = cross(c.n, g.Ft);
-  store3(of, s, load3(of, s) + (g.Ft - g.Fn * c.n));
-  store3(oti, s, load3(oti, s) + ai * nxG);
-  store3(otj, s, load3(otj, s) + aj * nxG);
-}
-
-template <class MemSpace>
-using CohesionHistory = HistoryStore<typename CohesionSet::History, MemSpace>;
-
 /// Which form of the laws the pair pass uses: Auto = the branch-free form where the model has one.
 enum class PairPath { Auto, Reference };
 
-/// Pass 1: per-slot forces and history update: the (normal, tangential) model, then the named
-/// cohesive effects of `coh` (none by default) with their history `coh_hist`.
+/// Pass 1: per-slot forces and history update: the (normal, tangential) model, then the runtime
+/// effects of `fx` (none by default): the rolling resistance, which reads the normal law's force,
+/// then the named cohesive effects.
 template <class Exec, class Model, PairPath Path = PairPath::Auto>
 void pairForces(const Particles<typename Exec::memory_space>& p,
                 const ContactList<typename Exec::memory_space>& cl, const Domain& dom,
                 const MaterialTable<typename Exec::memory_space>& mat, const Model& model, real dt,
                 const HistoryStore<typename Model::History, typename Exec::memory_space>& hist,
-                const SlotForces<typename Exec::memory_space>& out, const CohesionSet& coh = CohesionSet{},
-                const CohesionHistory<typename Exec::memory_space>& coh_hist = {}) {
+                const SlotForces<typename Exec::memory_space>& out,
+                const EffectPasses<typename Exec::memory_space>& fx = {}) {
   static_assert(Model::is_dry, "pairForces: the cohesive effects come as a CohesionSet, not in the Model type");
   const auto first = cl.first;
   const auto second = cl.second;
@@ -217,9 +113,8 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
   const index_t n_slots = cl.n_slots;
   const index_t n_chunks = (n_slots + pair_chunk - 1) / pair_chunk;
   const PairImage image(dom);
-  const bool cohesive = coh.any();
-  const CohesionSet cs = coh;
-  const auto ch = coh_hist;
+  const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
+  const auto eff = fx;
   Kokkos::parallel_for(
       "dem::Forces::pairs", Kokkos::RangePolicy<Exec>(0, n_chunks), KOKKOS_LAMBDA(const index_t chunk) {
         const index_t b = chunk * pair_chunk;
@@ -247,8 +142,10 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
           for (index_t s = b; s < e; ++s) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
         }
 #if !defined(DEM_DRY_ONLY)
+        if (rolling)
+          for (index_t s = b; s < e; ++s) pairSlotRolling(pt, dom, mt, eff, dt, first, second, of, oti, otj, s);
         if (cohesive)
-          for (index_t s = b; s < e; ++s) pairSlotCohesion(pt, dom, cs, dt, first, second, ch, of, oti, otj, s);
+          for (index_t s = b; s < e; ++s) pairSlotCohesion(pt, dom, eff, dt, first, second, of, oti, otj, s);
 #endif
       });
 }
@@ -286,8 +183,7 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
                   const Vec3 gravity, real dt,
                   const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
                   const Kokkos::View<real**, typename Exec::memory_space>& wall_load = {},
-                  const bool record_walls = false, const CohesionSet& coh = CohesionSet{},
-                  const Kokkos::View<typename CohesionSet::History**, typename Exec::memory_space>& coh_wall_hist = {}) {
+                  const bool record_walls = false, const EffectPasses<typename Exec::memory_space>& fx = {}) {
   const auto pt = p;
   const auto wl = wall_load;
   const auto off = cl.offsets, troff = cl.tr_offsets, trs = cl.tr_slots;
@@ -295,9 +191,8 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
   const auto mt = mat;
   const auto wh = wall_hist;
   const int nw = walls.count();
-  const bool cohesive = coh.any(), keep = coh.keepsHistory();
-  const CohesionSet cs = coh;
-  const auto cwh = coh_wall_hist;
+  const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
+  const auto eff = fx;
   Kokkos::parallel_for(
       "dem::Forces::gather", Kokkos::RangePolicy<Exec>(0, p.n), KOKKOS_LAMBDA(const index_t i) {
         Vec3 F = zero3(), T = zero3();
@@ -326,12 +221,16 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
           F += cf.Ft - cf.Fn * c.n;
           T += a * cross(c.n, cf.Ft);
           Vec3 Fw = cf.Fn * c.n - cf.Ft;  // the particle's force on the wall
+          real Mwz = real(0);  // the rolling couple on the wall, z (about any axis)
 #if !defined(DEM_DRY_ONLY)
+          if (rolling) {
+            const Vec3 ww = k >= walls.n_planes ? Vec3{real(0), real(0), walls.drum.omega} : zero3();
+            const Vec3 M = eff.wallRolling(i, k, si, mt.wall(), c, cf.Fn, mt(si, mt.wall()).E_star, w - ww, r, m, pt.inertia(i));
+            T += M;
+            Mwz = -M.z;
+          }
           if (cohesive) {
-            typename CohesionSet::History hc{};
-            if (keep) hc = cwh(i, k);
-            const ContactForce g = cs.force(pair, c, hc);
-            if (keep) cwh(i, k) = hc;
+            const ContactForce g = eff.wallCohesion(i, k, pair, c);
             F += g.Ft - g.Fn * c.n;
             T += a * cross(c.n, g.Ft);
             Fw += g.Fn * c.n - g.Ft;
@@ -348,7 +247,7 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
               const double ly = xi[1] - walls.drum.cy + double(a * c.n.y);
               tz = real(lx * double(Fw.y) - ly * double(Fw.x));
             }
-            wl(i, col + 3) = tz;
+            wl(i, col + 3) = tz + Mwz;
           }
         }
         F += m * gravity;

@@ -3,12 +3,14 @@
 // once, on the host. One overload per law; Model instances are assembled from them.
 #pragma once
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
 #include "cohesion/adhesion.hpp"
 #include "cohesion/bridge_table.hpp"
 #include "dem/cohesion_set.hpp"
+#include "dem/rolling_set.hpp"
 #include "dem/laws/capillary.hpp"
 #include "dem/laws/coulomb.hpp"
 #include "dem/laws/hertz.hpp"
@@ -99,6 +101,23 @@ inline CohesionSet buildCohesion(const Scene& s) {
     if (const bool* on = cohesionFlag(spec, L::name); on && *on) c.enable(buildLaw(s, LawTag<L>{}));
   });
   return c;
+}
+
+/// The rolling law a scene names (model.rolling), from the species' and the wall's coefficients.
+inline RollingSet buildRolling(const Scene& s) {
+  RollingSet r;
+  const auto mu = perSpecies(s, [](const SpeciesSpec& p) { return p.rolling_friction; });
+  const auto eta = perSpecies(s, [](const SpeciesSpec& p) { return p.rolling_damping; });
+  if (s.rolling == ConstantTorqueRolling::name) {
+    r.kind = RollingSet::Constant;
+    r.constant = makeConstantTorqueRolling(mu, s.wall.rolling_friction);
+  } else if (s.rolling == EpsdRolling::name) {
+    r.kind = RollingSet::Epsd;
+    r.epsd = makeEpsdRolling(mu, s.wall.rolling_friction, eta, s.wall.rolling_damping);
+  } else if (s.rolling != NoRolling::name) {
+    throw std::logic_error("model.rolling = \"" + s.rolling + "\" has no builder (src/model_factory.hpp)");
+  }
+  return r;
 }
 
 /// The Model instance for a scene: its normal and tangential laws (the engine's dispatch) and, for

@@ -65,6 +65,16 @@ void readCohesionMaterial(const Scene& s, const Reader& r, bool& wet, double& an
   hamaker = r.real("hamaker", vdw ? kPositive : kNonNegative, "J", 0.0);
 }
 
+/// rolling_friction (required with a rolling law) and rolling_damping, of [[species]] and [wall].
+void readRollingMaterial(const Scene& s, const Reader& r, double& mu_r, double& eta_r) {
+  const bool on = s.rolling != kRollingModels[0];
+  if (on && !r.has("rolling_friction"))
+    r.missing("rolling_friction", "a number in [0, 1] (the rolling friction coefficient mu_r) when model.rolling = \"" +
+                                      s.rolling + "\"");
+  mu_r = r.real("rolling_friction", interval(0, false, 1, false), "", 0.0);
+  eta_r = r.real("rolling_damping", interval(0, false, 1, false), "(the epsd damping ratio)", eta_r);
+}
+
 void validateSpecies(Scene& s, const toml::table& root, const Reader& top) {
   const toml::node* n = root.get("species");
   if (!n) top.missing("species", "an array of tables [[species]] (at least one)");
@@ -97,6 +107,7 @@ void validateSpecies(Scene& s, const toml::table& root, const Reader& top) {
     sp.fraction = r.real("fraction", interval(0, true, 1, false), "", 1.0);
     readCohesionMaterial(s, r, sp.wet, sp.contact_angle_deg, sp.surface_energy, sp.hamaker);
     sp.charge = r.real("charge", kAny, "C", 0.0);
+    readRollingMaterial(s, r, sp.rolling_friction, sp.rolling_damping);
     s.species.push_back(sp);
   }
 }
@@ -392,6 +403,7 @@ Scene validate(const toml::table& root, const std::string& source) {
   s.tangential = kTangentialModels[size_t(m.choice("tangential", kTangentialModels))];
   if (const std::string why = refusal(s.normal, s.tangential, {}); !why.empty()) m.reject("tangential", why);
   readCohesionList(s.cohesion, m);
+  s.rolling = kRollingModels[size_t(m.choice("rolling", kRollingModels, size_t(0)))];
   if (const std::string why = refusal(s.normal, s.tangential, namedEffects(s.cohesion)); !why.empty())
     m.reject("cohesion", why);
 
@@ -480,6 +492,7 @@ Scene validate(const toml::table& root, const std::string& source) {
     s.wall.yield_stress = w.real("yield_stress", kNonNegative, "Pa (0 = the wall never yields)", 0.0);
     readCohesionMaterial(s, w, s.wall.wet, s.wall.contact_angle_deg, s.wall.surface_energy,
                          s.wall.hamaker);
+    readRollingMaterial(s, w, s.wall.rolling_friction, s.wall.rolling_damping);
   }
   return s;
 }

@@ -31,6 +31,9 @@ struct SpeciesSpec {
   double surface_energy = 0;      ///< thornton_ning: work of adhesion Gamma [J/m^2] (> 0 when enabled)
   double hamaker = 0;             ///< van_der_waals: Hamaker constant [J] (> 0 when enabled)
   double charge = 0;              ///< coulomb: particle charge [C]
+  // Rolling resistance (used only with model.rolling; pair values are the arithmetic mean):
+  double rolling_friction = 0;    ///< rolling friction coefficient mu_r [-]
+  double rolling_damping = 0.3;   ///< epsd: rolling damping ratio eta_r [-]
 };
 
 struct WallSpec {           ///< material of every wall (drum, planes)
@@ -42,6 +45,8 @@ struct WallSpec {           ///< material of every wall (drum, planes)
   double contact_angle_deg = 0;
   double surface_energy = 0;
   double hamaker = 0;
+  double rolling_friction = 0;
+  double rolling_damping = 0.3;
 };
 
 
@@ -188,6 +193,7 @@ struct Scene {
   WallSpec wall;
   std::string normal = "thornton";     ///< model.normal: a normal law's name (include/dem/laws/registry.hpp)
   std::string tangential = "mindlin";  ///< model.tangential: a tangential law's name
+  std::string rolling = "none";        ///< model.rolling: a rolling law's name
   CohesionSpec cohesion;
   RunSpec run;
   TumblerSpec tumbler;

@@ -15,6 +15,8 @@
 #include "checkpoint.hpp"
 #include "dem/bodies.hpp"
 #include "dem/cohesion_set.hpp"
+#include "dem/rolling_set.hpp"
+#include "effect_history.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
 #include "dem/history_store.hpp"
@@ -149,8 +151,9 @@ class Simulation {
 
   Simulation(const InitialState& init, const Domain& dom, const WallSet& walls,
              const std::vector<PairMaterial>& table, int n_species, const SimulationParams& prm,
-             const ModelT& model = ModelT{}, const CohesionSet& cohesion = CohesionSet{})
-      : dom_(dom), walls_(walls), prm_(prm), coh_(cohesion) {
+             const ModelT& model = ModelT{}, const CohesionSet& cohesion = CohesionSet{},
+             const RollingSet& rolling = RollingSet{})
+      : dom_(dom), walls_(walls), prm_(prm), coh_(cohesion), roll_(rolling) {
     model_.normal = model.normal;
     model_.tangential = model.tangential;
     if constexpr (!ModelT::is_dry) {
@@ -171,8 +174,8 @@ class Simulation {
     det_.range = interactionRange(init, n_species);
     wall_hist_ = View<History**>("dem::History::walls", Model::has_history ? n : 0,
                                  Model::has_history ? walls_.count() : 0);
-    coh_wall_hist_ = View<CohHistory**>("dem::History::cohesion_walls", coh_.keepsHistory() ? n : 0,
-                                        coh_.keepsHistory() ? walls_.count() : 0);
+    coh_h_.init(coh_.keepsHistory(), n, walls_.count());
+    roll_h_.init(roll_.keepsHistory(), n, walls_.count());
     has_bodies_ = prm_.bodies.any();
     if (has_bodies_) allocateWallLoads();
     rebuild(/*force_reorder=*/true);
@@ -302,17 +305,8 @@ class Simulation {
       }
       raw("history/walls", wall_hist_);
     }
-    if (coh_.keepsHistory()) {
-      auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), coh_hist_.w);
-      const CohesionHistory<Kokkos::HostSpace> host(hw);
-      std::vector<std::uint8_t>& out = c.bytes["history/cohesion_pairs"];
-      out.resize(size_t(cl_.n_slots) * sizeof(CohHistory));
-      for (index_t q = 0; q < cl_.n_slots; ++q) {
-        const CohHistory h = host.load(q);
-        std::memcpy(out.data() + size_t(q) * sizeof(CohHistory), static_cast<const void*>(&h), sizeof(CohHistory));
-      }
-      raw("history/cohesion_walls", coh_wall_hist_);
-    }
+    coh_h_.save(c, cl_.n_slots);
+    roll_h_.save(c, cl_.n_slots);
     if (has_bodies_) c.f64["bodies/lid"] = packBodies();
     const auto* wb = reinterpret_cast<const std::uint8_t*>(&walls_);
     c.bytes["walls"].assign(wb, wb + sizeof(WallSet));
@@ -386,27 +380,8 @@ class Simulation {
         Kokkos::deep_copy(wall_hist_, h);
       }
     }
-    if (coh_.keepsHistory()) {
-      const auto& src = need(c.bytes, "history/cohesion_pairs");
-      if (src.size() != size_t(cl_.n_slots) * sizeof(CohHistory))
-        throw std::runtime_error("checkpoint history/cohesion_pairs does not match this build's history layout");
-      coh_hist_ = CohesionHistory<mem>("dem::History::cohesion_pairs", cl_.n_slots);
-      auto hw = Kokkos::create_mirror_view(coh_hist_.w);
-      const CohesionHistory<Kokkos::HostSpace> host(hw);
-      for (index_t q = 0; q < cl_.n_slots; ++q) {
-        CohHistory h;
-        std::memcpy(static_cast<void*>(&h), src.data() + size_t(q) * sizeof(CohHistory), sizeof(CohHistory));
-        host.store(q, h);
-      }
-      Kokkos::deep_copy(coh_hist_.w, hw);
-      const auto& sw = need(c.bytes, "history/cohesion_walls");
-      coh_wall_hist_ = View<CohHistory**>("dem::History::cohesion_walls", n, walls_.count());
-      auto h = Kokkos::create_mirror_view(coh_wall_hist_);
-      if (sw.size() != h.span() * sizeof(CohHistory))
-        throw std::runtime_error("checkpoint history/cohesion_walls does not match this build's history layout");
-      std::memcpy(static_cast<void*>(h.data()), sw.data(), sw.size());
-      Kokkos::deep_copy(coh_wall_hist_, h);
-    }
+    coh_h_.restore(c, cl_.n_slots, n, walls_.count());
+    roll_h_.restore(c, cl_.n_slots, n, walls_.count());
     const auto& wb = need(c.bytes, "walls");
     if (wb.size() != sizeof(WallSet)) throw std::runtime_error("checkpoint walls do not match this build");
     std::memcpy(static_cast<void*>(&walls_), wb.data(), sizeof(WallSet));
@@ -434,8 +409,14 @@ class Simulation {
   long rebuilds() const { return rebuilds_; }
   /// The cohesive effects this run evaluates (mask 0: none).
   const CohesionSet& cohesion() const { return coh_; }
-  /// "thornton+mindlin+capillary+lubrication": the laws, then the named effects in registry order.
-  std::string modelName() const { return Model::name() + (coh_.any() ? "+" + coh_.names() : std::string()); }
+  /// The rolling resistance this run evaluates (kind None: none).
+  const RollingSet& rolling() const { return roll_; }
+  /// "thornton+mindlin+capillary+lubrication": the laws, the named effects in registry order, then
+  /// the rolling law ("+rolling=epsd") when there is one.
+  std::string modelName() const {
+    return Model::name() + (coh_.any() ? "+" + coh_.names() : std::string()) +
+           (roll_.any() ? "+rolling=" + roll_.name() : std::string());
+  }
   /// Largest surface gap at which the model or a named effect acts for this pair (0: contact only).
   double range(const PairInfo& pair) const {
     double r = double(coh_.range(pair));
@@ -537,9 +518,10 @@ class Simulation {
 
   void computeForces(bool record_walls = false) {
     slot_forces_.resize(cl_.n_slots);
-    pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_, coh_, coh_hist_);
+    const EffectPasses<mem> fx{coh_, coh_h_.pairs(), coh_h_.walls(), roll_, roll_h_.pairs(), roll_h_.walls()};
+    pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_, fx);
     gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt), wall_hist_,
-                       wall_load_, record_walls, coh_, coh_wall_hist_);
+                       wall_load_, record_walls, fx);
   }
 
   /// Host copy of row i of a View (one particle or slot), for messages.
@@ -613,7 +595,8 @@ class Simulation {
     if (reorder) {
       reo_.reorder(det_.cells, p_);
       remapWallHistory<Exec>(wall_hist_, reo_.perm, p_.n, wall_scratch_);
-      if (coh_.keepsHistory()) remapWallHistory<Exec>(coh_wall_hist_, reo_.perm, p_.n, coh_wall_scratch_);
+      coh_h_.reordered(reo_.perm, p_.n);
+      roll_h_.reordered(reo_.perm, p_.n);
     }
     det_.detect(p_, dom_);
     if constexpr (Model::has_history) {
@@ -624,15 +607,8 @@ class Simulation {
         std::swap(hist_, hist_spare_);
       }
     }
-    if (coh_.keepsHistory()) {
-      if (rebuilds_ == 0) {
-        coh_hist_ = CohesionHistory<mem>("dem::History::cohesion_pairs", det_.list().n_slots);
-      } else {
-        remapHistory<Exec>(det_.previousList(), coh_hist_, det_.previousGid(), det_.list(), det_.gid(), coh_hist_spare_,
-                           inv_);
-        std::swap(coh_hist_, coh_hist_spare_);
-      }
-    }
+    coh_h_.detected(det_, rebuilds_ == 0, inv_);
+    roll_h_.detected(det_, rebuilds_ == 0, inv_);
     cl_ = det_.list();
     ++rebuilds_;
   }
@@ -653,14 +629,15 @@ class Simulation {
   MaterialTable<mem> mat_;
   Model model_{};
   CohesionSet coh_;
+  RollingSet roll_;
 
   ContactDetector<Exec> det_;
   Reorderer<Exec> reo_;
   ContactList<mem> cl_;
   HistoryStore<History, mem> hist_, hist_spare_;
   View<History**> wall_hist_, wall_scratch_;
-  CohesionHistory<mem> coh_hist_, coh_hist_spare_;
-  View<CohHistory**> coh_wall_hist_, coh_wall_scratch_;
+  EffectHistory<Exec, CohHistory> coh_h_{"history/cohesion"};
+  EffectHistory<Exec, typename RollingSet::History> roll_h_{"history/rolling"};
   View<index_t*> inv_;
   SlotForces<mem> slot_forces_;
   View<real**> wall_load_;      ///< per-particle wall loads of a recorded step (recordWallLoads)

@@ -57,7 +57,7 @@ std::string writeData(const std::string& dir) {
 /// A box scene with every material key (each is accepted when its effect is off) and the tables
 /// of the named effects only (a table of an unnamed effect is refused).
 std::string sceneText(const std::string& data, const std::string& normal, const std::string& tangential,
-                      const std::vector<std::string>& effects, long steps) {
+                      const std::vector<std::string>& effects, long steps, const std::string& rolling = "none") {
   auto named = [&](const std::string& e) { return std::find(effects.begin(), effects.end(), e) != effects.end(); };
   std::string list;
   for (const auto& e : effects) list += (list.empty() ? "\"" : ", \"") + e + "\"";
@@ -66,11 +66,12 @@ std::string sceneText(const std::string& data, const std::string& normal, const 
   for (int k = 0; k < 2; ++k)
     s += "[[species]]\nname = \"s" + std::to_string(k) +
          "\"\nyoungs_modulus = 1e8\npoisson_ratio = 0.3\nfriction = 0.4\nyield_stress = 5e6\n"
-         "surface_energy = 0.05\nhamaker = 6.5e-20\ncontact_angle_deg = 10\ncharge = " +
+         "surface_energy = 0.05\nhamaker = 6.5e-20\ncontact_angle_deg = 10\nrolling_friction = 0.05\ncharge = " +
          std::string(k == 0 ? "2e-12" : "-1e-12") + "\n";
   s += "[wall]\nyoungs_modulus = 1e8\npoisson_ratio = 0.3\nfriction = 0.4\nyield_stress = 5e6\n"
-       "surface_energy = 0.05\nhamaker = 1e-19\nwet = true\n";
-  s += "[model]\nnormal = \"" + normal + "\"\ntangential = \"" + tangential + "\"\ncohesion = [" + list + "]\n";
+       "surface_energy = 0.05\nhamaker = 1e-19\nwet = true\nrolling_friction = 0.05\n";
+  s += "[model]\nnormal = \"" + normal + "\"\ntangential = \"" + tangential + "\"\ncohesion = [" + list +
+       "]\nrolling = \"" + rolling + "\"\n";
   if (named("capillary")) s += "[capillary]\nsurface_tension = 0.072\n";
   if (named("lubrication")) s += "[lubrication]\nviscosity = 0.05\n";
   if (named("van_der_waals")) s += "[van_der_waals]\ncutoff = 1e-5\n";
@@ -93,8 +94,9 @@ std::string joined(const std::vector<std::string>& e) {
 }  // namespace
 
 // Every admitted (normal, tangential) pair with every subset of the effects runs 30 steps of a
-// three-sphere box (a pair in contact, a sphere on a wall) and reports its model by name; the
-// refused combinations are refused by the parser with the law's reason, never by a list.
+// three-sphere box (a pair in contact, a sphere on a wall) and reports its model by name, each
+// with one of the rolling laws in turn; the refused combinations are refused by the parser with
+// the law's reason, never by a list.
 class EveryCombination : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryCombination, RunsAShortSceneOrIsRefusedWithItsReason) {
@@ -105,9 +107,11 @@ TEST_P(EveryCombination, RunsAShortSceneOrIsRefusedWithItsReason) {
   for (const LawInfo& t : tangentialLaws())
     for (unsigned mask = 0; mask < (1u << cohesiveEffects().size()); ++mask) {
       const std::vector<std::string> eff = subset(mask);
-      const std::string label = normal + "+" + t.name + joined(eff);
+      const std::string rolling = rollingLaws()[(mask + size_t(ran)) % rollingLaws().size()].name;
+      const std::string label =
+          normal + "+" + t.name + joined(eff) + (rolling == "none" ? "" : "+rolling=" + rolling);
       SCOPED_TRACE(label);
-      const std::string text = sceneText(data, normal, t.name, eff, 30);
+      const std::string text = sceneText(data, normal, t.name, eff, 30, rolling);
       const std::string why = refusal(normal, t.name, eff);
       if (!why.empty()) {
         try {

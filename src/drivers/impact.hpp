@@ -113,7 +113,8 @@ class ImpactRecord {
 template <class Exec, class Model>
 void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   Simulation<Exec, Model> sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params,
-                              buildModel<Model>(scene), buildCohesion(scene));
+                              buildModel<Model>(scene), buildCohesion(scene),
+          buildRolling(scene));
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Simulation<Exec, Model>> hs(sim.particles());
   hs.pull(sim.particles());

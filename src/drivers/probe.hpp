@@ -46,7 +46,8 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   const PairInfo pair = plane ? PairInfo{ps.species, ns, real(ra), real(0)}
                               : PairInfo{ps.species, ps.partner_species, real(ra), real(rb)};
   Simulation<Exec, Model> sim(su.init, su.domain, su.walls, su.materials, ns, su.params, buildModel<Model>(scene),
-                              buildCohesion(scene));
+                              buildCohesion(scene),
+          buildRolling(scene));
   const std::string model_name = sim.modelName();
   const double range = sim.range(pair);  // the laws' own bound: what the contact detection uses too
   const double dt = su.params.dt;

@@ -55,7 +55,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
   const Scene es = withMoldSpecies(scene);  // bed species + floor and lid beads
   const ShearLayout& lay = su.shear;
   const ShearCellSpec& sc = scene.shear;
-  Sim sim(su.init, su.domain, su.walls, su.materials, int(es.species.size()), su.params, buildModel<Model>(es), buildCohesion(es));
+  Sim sim(su.init, su.domain, su.walls, su.materials, int(es.species.size()), su.params, buildModel<Model>(es), buildCohesion(es), buildRolling(es));
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Sim> hs(sim.particles());
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -34,7 +34,8 @@ namespace dem {
 template <class Exec, class Model>
 void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   using Sim = Simulation<Exec, Model>;
-  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene), buildCohesion(scene));
+  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene), buildCohesion(scene),
+          buildRolling(scene));
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Sim> hs(sim.particles());
   const double R = su.drum_radius;

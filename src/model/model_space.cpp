@@ -53,6 +53,11 @@ const std::vector<LawInfo>& cohesiveEffects() {
   return v;
 }
 
+const std::vector<LawInfo>& rollingLaws() {
+  static const std::vector<LawInfo> v = infos(RollingLaws{});
+  return v;
+}
+
 const LawInfo* findLaw(const std::vector<LawInfo>& laws, const std::string& name) {
   for (const LawInfo& l : laws)
     if (l.name == name) return &l;
@@ -137,6 +142,8 @@ std::string modelSpaceText() {
   s += "  model.cohesion = [any of]:\n";
   for (const LawInfo& l : cohesiveEffects())
     s += "    \"" + l.name + "\"" + traits(l) + (l.excludes_normal.empty() ? "" : "  [not with normal \"" + l.excludes_normal + "\"]") + "\n";
+  s += "  model.rolling (one of, with any of the above):\n";
+  for (const LawInfo& l : rollingLaws()) s += "    \"" + l.name + "\"" + traits(l) + "\n";
   long pairs = 0, runs = 0;
   const size_t ne = cohesiveEffects().size();
   for (const LawInfo& n : normalLaws())
@@ -151,7 +158,8 @@ std::string modelSpaceText() {
       }
     }
   s += "  " + std::to_string(pairs) + " compiled (normal, tangential) pairs; " + std::to_string(runs) +
-       " combinations run (the effects are a runtime set, not compiled per combination)\n";
+       " combinations of the cohesive effects run, each with any rolling law (effects and rolling are runtime "
+       "choices, not compiled per combination)\n";
   return s;
 }
 

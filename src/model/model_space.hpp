@@ -26,6 +26,7 @@ struct LawInfo {
 const std::vector<LawInfo>& normalLaws();
 const std::vector<LawInfo>& tangentialLaws();
 const std::vector<LawInfo>& cohesiveEffects();
+const std::vector<LawInfo>& rollingLaws();
 /// The law called `name` in `laws`, or null.
 const LawInfo* findLaw(const std::vector<LawInfo>& laws, const std::string& name);
 std::vector<std::string> lawNames(const std::vector<LawInfo>& laws);

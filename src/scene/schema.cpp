@@ -19,14 +19,15 @@ const Keys kRunKeys = {"dt_fraction", "dt", "max_impact_speed", "duration", "sna
                        "png_each_snapshot", "checkpoint_interval", "checkpoint_wall_interval"};
 const Keys kSpeciesKeys = {"name", "radius", "density", "youngs_modulus", "poisson_ratio",
                            "friction", "yield_stress", "fraction", "wet", "contact_angle_deg",
-                           "surface_energy", "hamaker", "charge"};
+                           "surface_energy", "hamaker", "charge", "rolling_friction", "rolling_damping"};
 const Keys kWallKeys = {"youngs_modulus", "poisson_ratio", "friction", "yield_stress", "wet",
-                        "contact_angle_deg", "surface_energy", "hamaker"};
-const Keys kModelKeys = {"normal", "tangential", "cohesion"};
+                        "contact_angle_deg", "surface_energy", "hamaker", "rolling_friction", "rolling_damping"};
+const Keys kModelKeys = {"normal", "tangential", "cohesion", "rolling"};
 // The law names come from the laws themselves (the registry, include/dem/laws/registry.hpp).
 const Keys kNormalModels = lawNames(normalLaws());
 const Keys kTangentialModels = lawNames(tangentialLaws());
 const Keys kCohesionEffects = lawNames(cohesiveEffects());
+const Keys kRollingModels = lawNames(rollingLaws());
 const Keys kCapillaryKeys = {"surface_tension", "bridge_volume_fraction", "table_points"};
 const Keys kLubricationKeys = {"viscosity", "min_gap", "max_gap"};
 const Keys kVdwKeys = {"min_separation", "cutoff"};

@@ -146,6 +146,8 @@ Scene withMoldSpecies(const Scene& s) {
     b.contact_angle_deg = s.wall.contact_angle_deg;
     b.surface_energy = s.wall.surface_energy;
     b.hamaker = s.wall.hamaker;
+    b.rolling_friction = s.wall.rolling_friction;
+    b.rolling_damping = s.wall.rolling_damping;
     e.species.push_back(b);
   }
   return e;

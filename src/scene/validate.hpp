@@ -22,6 +22,7 @@ extern const Keys kModelKeys;
 extern const Keys kNormalModels;
 extern const Keys kTangentialModels;
 extern const Keys kCohesionEffects;
+extern const Keys kRollingModels;
 extern const Keys kCapillaryKeys;
 extern const Keys kLubricationKeys;
 extern const Keys kVdwKeys;

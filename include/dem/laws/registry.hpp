@@ -17,6 +17,7 @@
 #include "dem/laws/linear_coulomb.hpp"
 #include "dem/laws/lubrication.hpp"
 #include "dem/laws/mindlin.hpp"
+#include "dem/laws/rolling.hpp"
 #include "dem/laws/thornton.hpp"
 #include "dem/laws/thornton_ning.hpp"
 #include "dem/laws/van_der_waals.hpp"
@@ -33,10 +34,13 @@ struct LawList {
 using NormalLaws = LawList<HertzNormal, ThorntonNormal>;
 using TangentialLaws = LawList<MindlinTangential, LinearCoulombTangential, NoTangential>;
 using CohesionLaws = CohesionList<>;
+using RollingLaws = LawList<NoRolling>;
 #else
 using NormalLaws = LawList<HertzNormal, ThorntonNormal, ThorntonNingNormal>;
 using TangentialLaws = LawList<MindlinTangential, LinearCoulombTangential, NoTangential, ThorntonYinTangential>;
 using CohesionLaws = CohesionList<CapillaryBridge, Lubrication, VanDerWaals, Coulomb>;
+/// model.rolling: one of these (a runtime choice, include/dem/rolling_set.hpp).
+using RollingLaws = LawList<NoRolling, ConstantTorqueRolling, EpsdRolling>;
 #endif
 
 namespace detail {
