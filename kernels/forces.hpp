@@ -113,7 +113,7 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
   const index_t n_slots = cl.n_slots;
   const index_t n_chunks = (n_slots + pair_chunk - 1) / pair_chunk;
   const PairImage image(dom);
-  const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
+  [[maybe_unused]] const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
   const auto eff = fx;
   Kokkos::parallel_for(
       "dem::Forces::pairs", Kokkos::RangePolicy<Exec>(0, n_chunks), KOKKOS_LAMBDA(const index_t chunk) {
@@ -191,7 +191,7 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
   const auto mt = mat;
   const auto wh = wall_hist;
   const int nw = walls.count();
-  const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
+  [[maybe_unused]] const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
   const auto eff = fx;
   Kokkos::parallel_for(
       "dem::Forces::gather", Kokkos::RangePolicy<Exec>(0, p.n), KOKKOS_LAMBDA(const index_t i) {

@@ -78,7 +78,7 @@ TEST(Cli, InfoListsBackendsAndPhysics) {
     }
   for (const auto& c : dem::cohesiveEffects()) EXPECT_NE(r.output.find("\"" + c.name + "\""), std::string::npos) << c.name;
   EXPECT_GT(runs, 100);  // 3 normal x 4 tangential laws (10 admitted pairs) x 16 subsets, less the refused
-  EXPECT_NE(r.output.find(std::to_string(runs) + " combinations run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(std::to_string(runs) + " combinations of the cohesive effects run"), std::string::npos) << r.output;
 }
 
 TEST(Cli, EverySceneRunsAndItsSummaryIsSane) {

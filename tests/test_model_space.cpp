@@ -226,3 +226,35 @@ TEST(ModelSpace, RunSceneRefusesWhatTheRegistryRefuses) {
   EXPECT_THROW(runScene(sc, opt), SceneError);
   fs::remove_all(dir);
 }
+
+// model.rolling: a name from the registry, and the rolling keys it needs, refused with file, key
+// and what is allowed.
+TEST(ModelSpace, RollingKeysAreCheckedLikeEveryOther) {
+  const std::string dir = tmp("rolling_keys");
+  const std::string data = writeData(dir);
+  const std::string ok = sceneText(data, "hertz", "mindlin", {}, 1, "epsd");
+  const Scene s = parseScene(ok, "ok.toml");
+  EXPECT_EQ(s.rolling, "epsd");
+  EXPECT_EQ(s.species[0].rolling_friction, 0.05);
+  EXPECT_EQ(s.species[0].rolling_damping, 0.3);  // the default
+  EXPECT_EQ(s.wall.rolling_friction, 0.05);
+  auto refused = [&](const std::string& text, const std::vector<std::string>& words) {
+    try {
+      parseScene(text, "bad.toml");
+      ADD_FAILURE() << "accepted";
+    } catch (const SceneError& e) {
+      for (const auto& w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
+    }
+  };
+  std::string bad = ok;
+  bad.replace(bad.find("rolling = \"epsd\""), 16, "rolling = \"viscous\"");
+  refused(bad, {"bad.toml", "model.rolling", "\"none\"", "\"constant_torque\"", "\"epsd\""});
+  bad = ok;
+  while (bad.find("rolling_friction = 0.05\n") != std::string::npos)
+    bad.erase(bad.find("rolling_friction = 0.05\n"), 24);
+  refused(bad, {"rolling_friction", "model.rolling = \"epsd\""});
+  bad = ok;
+  bad.replace(bad.find("rolling_friction = 0.05"), 23, "rolling_friction = 1.5");
+  refused(bad, {"rolling_friction", "1.5"});
+  fs::remove_all(dir);
+}

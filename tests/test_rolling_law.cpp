@@ -554,3 +554,20 @@ TEST(RollingLaw, DegenerateInputGivesFiniteOrZeroTorque) {
 }
 
 }  // namespace
+
+// The shared helpers of the tangential laws (detail::safeUnit, detail::safeNorm in
+// linear_coulomb.hpp) on subnormal vectors: they divided by the largest component through its
+// reciprocal, which overflows (NaN). Found while writing the rolling laws; now scaled first.
+TEST(RollingLaw, SharedTangentialHelpersHandleSubnormalVectors) {
+  const real d = std::numeric_limits<real>::denorm_min();
+  for (const Vec3 v : {Vec3{8 * d, 0, 0}, Vec3{3 * d, -4 * d, 0}, Vec3{d, d, d}}) {
+    const Vec3 u = detail::safeUnit(v);
+    EXPECT_NEAR(double(norm(u)), 1.0, 1e-6);
+    EXPECT_GT(double(dot(u, v)), 0.0);
+    const real n = detail::safeNorm(v);
+    EXPECT_TRUE(std::isfinite(double(n)));
+    EXPECT_GT(double(n), 0.0);
+    EXPECT_LE(double(n), double(std::abs(v.x) + std::abs(v.y) + std::abs(v.z)));
+  }
+  EXPECT_LT(double(norm(detail::safeUnit(Vec3{real(3), real(4), real(0)}) - Vec3{real(0.6), real(0.8), real(0)})), 1e-6);
+}

@@ -73,6 +73,12 @@ struct CohesionList {
   static std::string names() { return ""; }
   static std::string namesMasked(unsigned) { return ""; }
   template <class L> static constexpr int indexOf() { return -1; }
+  template <class L> struct Absent : std::false_type {};
+  template <class L>
+  KOKKOS_FORCEINLINE_FUNCTION L& get() {
+    static_assert(Absent<L>::value, "get<L>(): L is not a part of this cohesion list");
+    return *static_cast<L*>(nullptr);
+  }
 };
 
 template <class Head, class... Rest>

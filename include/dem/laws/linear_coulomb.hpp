@@ -27,8 +27,14 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 rotateOntoPlane(Vec3 F, Vec3 n) {
 
 /// Unit vector along v, robust to over/underflow of |v|^2; zero for v = 0.
 KOKKOS_FORCEINLINE_FUNCTION Vec3 safeUnit(Vec3 v) {
-  const real s = math::max(math::abs(v.x), math::max(math::abs(v.y), math::abs(v.z)));
+  real s = math::max(math::abs(v.x), math::max(math::abs(v.y), math::abs(v.z)));
   if (!(s > real(0)) || !math::isfinite(s)) return zero3();
+  // A subnormal s has no finite reciprocal (v / s multiplies by 1/s): scale by 2^64 first (exact).
+  constexpr real kUp = real(18446744073709551616.0);
+  if (s < real(1) / kUp) {
+    v = v * kUp;
+    s = s * kUp;
+  }
   const Vec3 w = v / s;
   return w / norm(w);
 }
@@ -44,6 +50,8 @@ KOKKOS_FORCEINLINE_FUNCTION real safeNorm(Vec3 v) {
   if (n2 > kNorm2Lo && n2 < kNorm2Hi) return math::sqrt(n2);
   const real s = math::max(math::abs(v.x), math::max(math::abs(v.y), math::abs(v.z)));
   if (!(s > real(0)) || !math::isfinite(s)) return s;
+  constexpr real kUp = real(18446744073709551616.0);  // 2^64: a subnormal s has no finite 1/s
+  if (s < real(1) / kUp) return (s * kUp) * norm((v * kUp) / (s * kUp)) / kUp;
   return s * norm(v / s);
 }
 
