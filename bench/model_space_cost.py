@@ -82,10 +82,10 @@ def main():
     ap.add_argument("--depth", type=float, default=0.048)
     ap.add_argument("--runs", default=os.path.join(ROOT, "runs", "model_space_cost"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "benchmarks"))
-    ap.add_argument("--quick", action="store_true", help="a smoke test: 1 rep, a thin drum, 0.005 revolutions")
+    ap.add_argument("--quick", action="store_true", help="a smoke test: 1 rep, a thin drum (19 mm), 0.005 revolutions")
     o = ap.parse_args()
     if o.quick:
-        o.reps, o.revolutions, o.depth = 1, 0.005, 0.0144
+        o.reps, o.revolutions, o.depth = 1, 0.005, 0.0192  # coulomb.cutoff needs 3 cells of 5.7 mm
     os.makedirs(o.runs, exist_ok=True)
     os.makedirs(o.out, exist_ok=True)
     with open(os.path.join(ROOT, "scenes", "tumbler_wet.toml")) as f:

@@ -41,6 +41,10 @@ struct EffectPasses {
   KOKKOS_FORCEINLINE_FUNCTION Vec3 wallRolling(index_t i, int k, int si, int sw, const ContactState& c, real Fn,
                                                real E_star, Vec3 w_rel, real r, real m, real I) const {
     const bool keep = rolling.keepsHistory();
+    if (!(c.overlap > real(0))) {  // no contact: no rolling resistance, the spring is released
+      if (keep) roll_walls(i, k) = RollHistory{};
+      return zero3();
+    }
     RollHistory h{};
     if (keep) h = roll_walls(i, k);
     const RollingState s =
@@ -51,50 +55,46 @@ struct EffectPasses {
   }
 };
 
-/// Adds the named cohesive effects of slot s to its outputs (a slot with no cohesive force is
-/// left untouched, bit for bit).
-template <class P, class Mem, class IV, class FV>
-KOKKOS_FORCEINLINE_FUNCTION void pairSlotCohesion(const P& pt, const Domain& dom, const EffectPasses<Mem>& fx,
-                                                  real dt, const IV& first, const IV& second, const FV& of,
-                                                  const FV& oti, const FV& otj, index_t s) {
+/// Adds the runtime effects of slot s to its outputs, from one evaluation of the pair's state:
+/// first the rolling couple (M on i, -M on j; it reads the normal law's force back from the slot,
+/// its normal component before any cohesive force), then the named cohesive effects (a slot with
+/// no cohesive force is left untouched, bit for bit).
+template <class P, class MT, class Mem, class IV, class FV>
+KOKKOS_FORCEINLINE_FUNCTION void pairSlotEffects(const P& pt, const Domain& dom, const MT& mt,
+                                                 const EffectPasses<Mem>& fx, bool rolling, bool cohesive, real dt,
+                                                 const IV& first, const IV& second, const FV& of, const FV& oti,
+                                                 const FV& otj, index_t s) {
   const index_t i = first(s), j = second(s);
   real ai, aj;
   const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
+  const int si = pt.species(i), sj = pt.species(j);
+  const real ri = pt.radius(i), rj = pt.radius(j);
+  if (rolling && c.overlap > real(0)) {  // rolling resistance needs contact (Fn > 0)
+    const real Fn = -dot(load3(of, s), c.n);
+    const bool keep = fx.rolling.keepsHistory();
+    typename RollingSet::History h{};
+    if (keep) h = fx.roll_pairs.load(s);
+    const RollingState st = rollingState(c, Fn, mt(si, sj).E_star, load3(pt.w, i) - load3(pt.w, j), ri, rj,
+                                         detail::contactPointInertia(pt.inertia(i), pt.mass(i), ri),
+                                         detail::contactPointInertia(pt.inertia(j), pt.mass(j), rj));
+    const Vec3 M = fx.rolling.torque(si, sj, st, h);
+    if (keep) fx.roll_pairs.store(s, h);
+    store3(oti, s, load3(oti, s) + M);
+    store3(otj, s, load3(otj, s) - M);
+  } else if (rolling && fx.rolling.keepsHistory()) {
+    fx.roll_pairs.store(s, typename RollingSet::History{});  // contact lost: the spring is released
+  }
+  if (!cohesive) return;
   const bool keep = fx.cohesion.keepsHistory();
   typename CohesionSet::History hs{};
   if (keep) hs = fx.coh_pairs.load(s);
-  const ContactForce g = fx.cohesion.force(PairInfo{pt.species(i), pt.species(j), pt.radius(i), pt.radius(j)}, c, hs);
+  const ContactForce g = fx.cohesion.force(PairInfo{si, sj, ri, rj}, c, hs);
   if (keep) fx.coh_pairs.store(s, hs);
   if (g.Fn == real(0) && g.Ft.x == real(0) && g.Ft.y == real(0) && g.Ft.z == real(0)) return;
   const Vec3 nxG = cross(c.n, g.Ft);
   store3(of, s, load3(of, s) + (g.Ft - g.Fn * c.n));
   store3(oti, s, load3(oti, s) + ai * nxG);
   store3(otj, s, load3(otj, s) + aj * nxG);
-}
-
-/// Adds the rolling resistance couple of slot s to its torques: M on i, -M on j. The normal
-/// law's force is read back from the slot (its normal component, before any cohesive force).
-template <class P, class MT, class Mem, class IV, class FV>
-KOKKOS_FORCEINLINE_FUNCTION void pairSlotRolling(const P& pt, const Domain& dom, const MT& mt,
-                                                 const EffectPasses<Mem>& fx, real dt, const IV& first,
-                                                 const IV& second, const FV& of, const FV& oti, const FV& otj,
-                                                 index_t s) {
-  const index_t i = first(s), j = second(s);
-  real ai, aj;
-  const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
-  const real Fn = -dot(load3(of, s), c.n);
-  const int si = pt.species(i), sj = pt.species(j);
-  const bool keep = fx.rolling.keepsHistory();
-  typename RollingSet::History h{};
-  if (keep) h = fx.roll_pairs.load(s);
-  const real ri = pt.radius(i), rj = pt.radius(j);
-  const RollingState st = rollingState(c, Fn, mt(si, sj).E_star, load3(pt.w, i) - load3(pt.w, j), ri, rj,
-                                       detail::contactPointInertia(pt.inertia(i), pt.mass(i), ri),
-                                       detail::contactPointInertia(pt.inertia(j), pt.mass(j), rj));
-  const Vec3 M = fx.rolling.torque(si, sj, st, h);
-  if (keep) fx.roll_pairs.store(s, h);
-  store3(oti, s, load3(oti, s) + M);
-  store3(otj, s, load3(otj, s) - M);
 }
 
 }  // namespace dem

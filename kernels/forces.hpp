@@ -142,10 +142,9 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
           for (index_t s = b; s < e; ++s) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
         }
 #if !defined(DEM_DRY_ONLY)
-        if (rolling)
-          for (index_t s = b; s < e; ++s) pairSlotRolling(pt, dom, mt, eff, dt, first, second, of, oti, otj, s);
-        if (cohesive)
-          for (index_t s = b; s < e; ++s) pairSlotCohesion(pt, dom, eff, dt, first, second, of, oti, otj, s);
+        if (rolling || cohesive)
+          for (index_t s = b; s < e; ++s)
+            pairSlotEffects(pt, dom, mt, eff, rolling, cohesive, dt, first, second, of, oti, otj, s);
 #endif
       });
 }
