@@ -93,13 +93,15 @@ enum class PairPath { Auto, Reference };
 /// Pass 1: per-slot forces and history update: the (normal, tangential) model, then the runtime
 /// effects of `fx` (none by default): the rolling resistance, which reads the normal law's force,
 /// then the named cohesive effects.
-template <class Exec, class Model, PairPath Path = PairPath::Auto>
-void pairForces(const Particles<typename Exec::memory_space>& p,
-                const ContactList<typename Exec::memory_space>& cl, const Domain& dom,
-                const MaterialTable<typename Exec::memory_space>& mat, const Model& model, real dt,
-                const HistoryStore<typename Model::History, typename Exec::memory_space>& hist,
-                const SlotForces<typename Exec::memory_space>& out,
-                const EffectPasses<typename Exec::memory_space>& fx = {}) {
+/// kEffects = false is the kernel of a scene without runtime effects: the code of the effects is
+/// not in it at all (with it, the dry fast path lost ~3 % and the gather ~35 % to the bigger loop).
+template <bool kEffects, class Exec, class Model, PairPath Path>
+void pairForcesImpl(const Particles<typename Exec::memory_space>& p,
+                    const ContactList<typename Exec::memory_space>& cl, const Domain& dom,
+                    const MaterialTable<typename Exec::memory_space>& mat, const Model& model, real dt,
+                    const HistoryStore<typename Model::History, typename Exec::memory_space>& hist,
+                    const SlotForces<typename Exec::memory_space>& out,
+                    const EffectPasses<typename Exec::memory_space>& fx) {
   static_assert(Model::is_dry, "pairForces: the cohesive effects come as a CohesionSet, not in the Model type");
   const auto first = cl.first;
   const auto second = cl.second;
@@ -141,12 +143,27 @@ void pairForces(const Particles<typename Exec::memory_space>& p,
           DEM_SIMD
           for (index_t s = b; s < e; ++s) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
         }
-#if !defined(DEM_DRY_ONLY)
-        if (rolling || cohesive)
+        if constexpr (kEffects) {
           for (index_t s = b; s < e; ++s)
             pairSlotEffects(pt, dom, mt, eff, rolling, cohesive, dt, first, second, of, oti, otj, s);
-#endif
+        }
       });
+}
+
+template <class Exec, class Model, PairPath Path = PairPath::Auto>
+void pairForces(const Particles<typename Exec::memory_space>& p,
+                const ContactList<typename Exec::memory_space>& cl, const Domain& dom,
+                const MaterialTable<typename Exec::memory_space>& mat, const Model& model, real dt,
+                const HistoryStore<typename Model::History, typename Exec::memory_space>& hist,
+                const SlotForces<typename Exec::memory_space>& out,
+                const EffectPasses<typename Exec::memory_space>& fx = {}) {
+#if !defined(DEM_DRY_ONLY)
+  if (fx.cohesion.any() || fx.rolling.any()) {
+    pairForcesImpl<true, Exec, Model, Path>(p, cl, dom, mat, model, dt, hist, out, fx);
+    return;
+  }
+#endif
+  pairForcesImpl<false, Exec, Model, Path>(p, cl, dom, mat, model, dt, hist, out, fx);
 }
 
 /// Contact state of particle i against a wall (R* from the wall's curvature, m* = m_i).
@@ -174,15 +191,15 @@ constexpr int wall_load_columns = 4;
 /// With `record_walls` (a uniform branch, off on ordinary steps) the wall loads of particle i are
 /// also written to row i of `wall_load` (n x wall_load_columns * walls.count(), wall k at
 /// columns 4k..4k+3): no sums here, the host adds the rows in particle-id order.
-template <class Exec, class Model>
-void gatherForces(const Particles<typename Exec::memory_space>& p,
+template <bool kEffects, class Exec, class Model>
+void gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
                   const ContactList<typename Exec::memory_space>& cl,
                   const SlotForces<typename Exec::memory_space>& sf, const WallSet& walls,
                   const MaterialTable<typename Exec::memory_space>& mat, const Model& model,
                   const Vec3 gravity, real dt,
                   const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
-                  const Kokkos::View<real**, typename Exec::memory_space>& wall_load = {},
-                  const bool record_walls = false, const EffectPasses<typename Exec::memory_space>& fx = {}) {
+                  const Kokkos::View<real**, typename Exec::memory_space>& wall_load,
+                  const bool record_walls, const EffectPasses<typename Exec::memory_space>& fx) {
   const auto pt = p;
   const auto wl = wall_load;
   const auto off = cl.offsets, troff = cl.tr_offsets, trs = cl.tr_slots;
@@ -221,20 +238,21 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
           T += a * cross(c.n, cf.Ft);
           Vec3 Fw = cf.Fn * c.n - cf.Ft;  // the particle's force on the wall
           real Mwz = real(0);  // the rolling couple on the wall, z (about any axis)
-#if !defined(DEM_DRY_ONLY)
-          if (rolling) {
-            const Vec3 ww = k >= walls.n_planes ? Vec3{real(0), real(0), walls.drum.omega} : zero3();
-            const Vec3 M = eff.wallRolling(i, k, si, mt.wall(), c, cf.Fn, mt(si, mt.wall()).E_star, w - ww, r, m, pt.inertia(i));
-            T += M;
-            Mwz = -M.z;
+          if constexpr (kEffects) {
+            if (rolling) {
+              const Vec3 ww = k >= walls.n_planes ? Vec3{real(0), real(0), walls.drum.omega} : zero3();
+              const Vec3 M =
+                  eff.wallRolling(i, k, si, mt.wall(), c, cf.Fn, mt(si, mt.wall()).E_star, w - ww, r, m, pt.inertia(i));
+              T += M;
+              Mwz = -M.z;
+            }
+            if (cohesive) {
+              const ContactForce g = eff.wallCohesion(i, k, pair, c);
+              F += g.Ft - g.Fn * c.n;
+              T += a * cross(c.n, g.Ft);
+              Fw += g.Fn * c.n - g.Ft;
+            }
           }
-          if (cohesive) {
-            const ContactForce g = eff.wallCohesion(i, k, pair, c);
-            F += g.Ft - g.Fn * c.n;
-            T += a * cross(c.n, g.Ft);
-            Fw += g.Fn * c.n - g.Ft;
-          }
-#endif
           if (record_walls) {
             const int col = wall_load_columns * k;
             wl(i, col + 0) = Fw.x;
@@ -253,6 +271,24 @@ void gatherForces(const Particles<typename Exec::memory_space>& p,
         store3(pt.f, i, F);
         store3(pt.t, i, T);
       });
+}
+
+template <class Exec, class Model>
+void gatherForces(const Particles<typename Exec::memory_space>& p,
+                  const ContactList<typename Exec::memory_space>& cl,
+                  const SlotForces<typename Exec::memory_space>& sf, const WallSet& walls,
+                  const MaterialTable<typename Exec::memory_space>& mat, const Model& model,
+                  const Vec3 gravity, real dt,
+                  const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
+                  const Kokkos::View<real**, typename Exec::memory_space>& wall_load = {},
+                  const bool record_walls = false, const EffectPasses<typename Exec::memory_space>& fx = {}) {
+#if !defined(DEM_DRY_ONLY)
+  if (fx.cohesion.any() || fx.rolling.any()) {
+    gatherForcesImpl<true, Exec>(p, cl, sf, walls, mat, model, gravity, dt, wall_hist, wall_load, record_walls, fx);
+    return;
+  }
+#endif
+  gatherForcesImpl<false, Exec>(p, cl, sf, walls, mat, model, gravity, dt, wall_hist, wall_load, record_walls, fx);
 }
 
 }  // namespace dem

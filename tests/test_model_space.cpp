@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -198,7 +199,9 @@ TEST(ModelSpace, EffectsAddUpInEverySubsetAtAPairAndAtAWall) {
       double sum = dry[q];
       for (size_t k = 0; k < alone.size(); ++k)
         if (mask & (1u << k)) sum += alone[k][q];
-      EXPECT_NEAR(got[q], sum, 1e-12 * scale) << "subset " << joined(subset(mask)) << ", component " << q;
+      // rounding only: the parts are summed in another order (64 ulp of the force scale)
+      EXPECT_NEAR(got[q], sum, 64 * double(std::numeric_limits<real>::epsilon()) * scale)
+          << "subset " << joined(subset(mask)) << ", component " << q;
     }
   }
   fs::remove_all(dir);
