@@ -3,6 +3,7 @@
 // once, on the host. One overload per law; Model instances are assembled from them.
 #pragma once
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -44,23 +45,38 @@ std::vector<double> perSpecies(const Scene& s, F f) {
   return v;
 }
 
+/// The [[pair]] overrides of one key (e.g. &PairSpec::hamaker) written into a law's per-pair table
+/// t[i][j] (index n_species = the wall), in both orders; the other pairs keep the combining rule.
+template <int N>
+void overridePairs(const Scene& s, real (&t)[N][N], std::optional<double> PairSpec::*key) {
+  for (const PairSpec& p : s.pairs)
+    if (const std::optional<double>& v = p.*key; v && p.a < N && p.b < N) t[p.a][p.b] = t[p.b][p.a] = real(*v);
+}
+
 template <class L>
 L buildLaw(const Scene&, LawTag<L>) { return L{}; }  // dry laws: no parameters
 
 inline ThorntonNingNormal buildLaw(const Scene& s, LawTag<ThorntonNingNormal>) {
-  return makeThorntonNing(speciesBodies(s), wallBody(s),
-                          perSpecies(s, [](const SpeciesSpec& p) { return p.surface_energy; }), s.wall.surface_energy,
-                          s.cohesion.adhesion_damping);
+  ThorntonNingNormal law =
+      makeThorntonNing(speciesBodies(s), wallBody(s), perSpecies(s, [](const SpeciesSpec& p) { return p.surface_energy; }),
+                       s.wall.surface_energy, s.cohesion.adhesion_damping);
+  overridePairs(s, law.gamma, &PairSpec::surface_energy);
+  return law;
 }
 inline ThorntonYinTangential buildLaw(const Scene& s, LawTag<ThorntonYinTangential>) {
-  return makeThorntonYin(perSpecies(s, [](const SpeciesSpec& p) { return p.surface_energy; }), s.wall.surface_energy);
+  ThorntonYinTangential law =
+      makeThorntonYin(perSpecies(s, [](const SpeciesSpec& p) { return p.surface_energy; }), s.wall.surface_energy);
+  overridePairs(s, law.gamma, &PairSpec::surface_energy);  // the same Gamma as the normal law
+  return law;
 }
 inline VanDerWaals buildLaw(const Scene& s, LawTag<VanDerWaals>) {
   double rmin = 1e300;
   for (const auto& sp : s.species) rmin = std::min(rmin, sp.radius);
   const double cutoff = s.cohesion.vdw_cutoff > 0 ? s.cohesion.vdw_cutoff : 0.1 * rmin;
-  return makeVanDerWaals(perSpecies(s, [](const SpeciesSpec& p) { return p.hamaker; }), s.wall.hamaker,
-                         s.cohesion.vdw_min_separation, cutoff);
+  VanDerWaals law = makeVanDerWaals(perSpecies(s, [](const SpeciesSpec& p) { return p.hamaker; }), s.wall.hamaker,
+                                    s.cohesion.vdw_min_separation, cutoff);
+  overridePairs(s, law.hamaker, &PairSpec::hamaker);
+  return law;
 }
 inline Coulomb buildLaw(const Scene& s, LawTag<Coulomb>) {
   return makeCoulomb(perSpecies(s, [](const SpeciesSpec& p) { return p.charge; }), s.cohesion.relative_permittivity,
@@ -111,9 +127,12 @@ inline RollingSet buildRolling(const Scene& s) {
   if (s.rolling == ConstantTorqueRolling::name) {
     r.kind = RollingSet::Constant;
     r.constant = makeConstantTorqueRolling(mu, s.wall.rolling_friction);
+    overridePairs(s, r.constant.mu_r, &PairSpec::rolling_friction);
   } else if (s.rolling == EpsdRolling::name) {
     r.kind = RollingSet::Epsd;
     r.epsd = makeEpsdRolling(mu, s.wall.rolling_friction, eta, s.wall.rolling_damping);
+    overridePairs(s, r.epsd.mu_r, &PairSpec::rolling_friction);
+    overridePairs(s, r.epsd.eta_r, &PairSpec::rolling_damping);
   } else if (s.rolling != NoRolling::name) {
     throw std::logic_error("model.rolling = \"" + s.rolling + "\" has no builder (src/model_factory.hpp)");
   }

@@ -494,6 +494,7 @@ Scene validate(const toml::table& root, const std::string& source) {
                          s.wall.hamaker);
     readRollingMaterial(s, w, s.wall.rolling_friction, s.wall.rolling_damping);
   }
+  validatePairs(s, root, top);  // [[pair]]: src/scene/pair_keys.cpp
   return s;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -49,6 +50,18 @@ struct WallSpec {           ///< material of every wall (drum, planes)
   double rolling_damping = 0.3;
 };
 
+/// [[pair]]: per-pair material overrides for two species, or a species and the wall (docs/scene-format.md).
+/// Each set key replaces the combining rule of the two bodies for that pair, in both orders (a, b)
+/// and (b, a); unset keys keep the rule. Keys whose effect is off are inert.
+struct PairSpec {
+  int a = 0, b = 0;  ///< species indices, a <= b; b == Scene::species.size() is the wall
+  std::optional<double> friction;          ///< sliding friction mu (rule: the smaller of the two) [-]
+  std::optional<double> yield_stress;      ///< contact yield pressure p_y (rule: the smaller positive) [Pa]
+  std::optional<double> surface_energy;    ///< thornton_ning: work of adhesion Gamma (rule: sqrt(G_a G_b)) [J/m^2]
+  std::optional<double> hamaker;           ///< van_der_waals: A_ab (rule: sqrt(A_a A_b)) [J]
+  std::optional<double> rolling_friction;  ///< rolling mu_r (rule: the arithmetic mean) [-]
+  std::optional<double> rolling_damping;   ///< epsd eta_r (rule: the arithmetic mean) [-]
+};
 
 /// Additive cohesive effects, enabled by name in model.cohesion = [...]; each has its own table.
 struct CohesionSpec {
@@ -191,6 +204,7 @@ struct Scene {
   SceneKind kind = SceneKind::Tumbler;
   std::vector<SpeciesSpec> species;
   WallSpec wall;
+  std::vector<PairSpec> pairs;         ///< [[pair]] overrides (at most one per unordered pair)
   std::string normal = "thornton";     ///< model.normal: a normal law's name (include/dem/laws/registry.hpp)
   std::string tangential = "mindlin";  ///< model.tangential: a tangential law's name
   std::string rolling = "none";        ///< model.rolling: a rolling law's name

@@ -23,6 +23,11 @@ std::vector<PairMaterial> materialTable(const Scene& s) {
   std::vector<PairMaterial> t(size_t(ns + 1) * (ns + 1));
   for (int a = 0; a <= ns; ++a)
     for (int b = 0; b <= ns; ++b) t[size_t(a) * (ns + 1) + b] = combine(body[a], body[b]);
+  for (const PairSpec& p : s.pairs)  // [[pair]] overrides replace the combining rule, in both orders
+    for (const size_t k : {size_t(p.a) * (ns + 1) + p.b, size_t(p.b) * (ns + 1) + p.a}) {
+      if (p.friction) t[k].mu = real(*p.friction);
+      if (p.yield_stress) t[k].yield_stress = real(*p.yield_stress);
+    }
   if (!plasticNormal(s))
     for (auto& m : t) m.yield_stress = 0;
   return t;

@@ -172,6 +172,7 @@ class Reader {
       const bool close = editDistance(name, near) <= std::max<std::size_t>(2, name.size() / 3);
       const std::string where = path_.empty() ? " at top level"
                                 : path_.rfind("species.", 0) == 0 ? " in [[species]]"
+                                : path_.rfind("pair.", 0) == 0    ? " in [[pair]]"
                                                                   : " in [" + path_ + "]";
       fail(name, std::string("unknown key") + (close ? " (did you mean '" + near + "'?)" : "") +
                      "; allowed keys" + where + ": " + join(allowed) + hint);

@@ -13,7 +13,7 @@ namespace dem::scene_detail {
 // The schema: allowed keys per table. Parser and --set both use these lists.
 const Keys kTopKeys = {"kind",    "run",         "species",       "wall",    "model",   "tumbler",
                        "impact",  "capillary",   "lubrication",   "van_der_waals", "coulomb",
-                       "adhesion", "box",     "initial",     "shear_cell", "probe"};
+                       "adhesion", "box",     "initial",     "shear_cell", "probe", "pair"};
 const Keys kRunKeys = {"dt_fraction", "dt", "max_impact_speed", "duration", "snapshot_interval",
                        "series_interval", "skin", "reorder_every", "seed", "gravity",
                        "png_each_snapshot", "checkpoint_interval", "checkpoint_wall_interval"};
@@ -108,21 +108,24 @@ void applyOverride(toml::table& root, const std::string& ov, const std::string& 
     if (parts.size() != 1) fail("'kind' is a string, not a table");
     target = &root;
     leaf = "kind";
-  } else if (parts[0] == "species") {
-    toml::array* arr = root.get("species") ? root.get("species")->as_array() : nullptr;
+  } else if (parts[0] == "species" || parts[0] == "pair") {  // arrays of tables: <name>.<index>.<key>
+    const std::string& name = parts[0];
+    const Keys& allowed = name == "species" ? kSpeciesKeys : kPairKeys;
+    toml::array* arr = root.get(name) ? root.get(name)->as_array() : nullptr;
     const std::size_t count = arr ? arr->size() : 0;
     const bool digits = parts.size() > 1 && !parts[1].empty() &&
                         parts[1].find_first_not_of("0123456789") == std::string::npos;
     if (parts.size() != 3 || !digits)
-      fail("species keys are written species.<index>.<key>, e.g. species.0.radius=0.001");
+      fail(name + " keys are written " + name + ".<index>.<key>, e.g. " +
+           (name == "species" ? "species.0.radius=0.001" : "pair.0.friction=0.2"));
     const std::size_t idx = parts[1].size() > 6 ? count : std::stoul(parts[1]);
     if (idx >= count || !(*arr)[idx].is_table())
-      fail("no species " + parts[1] + ": the scene has " + std::to_string(count) +
-           " [[species]] table(s)" + (count ? " (indices 0-" + std::to_string(count - 1) + ")" : ""));
+      fail("no " + name + " " + parts[1] + ": the scene has " + std::to_string(count) + " [[" + name +
+           "]] table(s)" + (count ? " (indices 0-" + std::to_string(count - 1) + ")" : ""));
     target = (*arr)[idx].as_table();
     leaf = parts[2];
-    if (std::find(kSpeciesKeys.begin(), kSpeciesKeys.end(), leaf) == kSpeciesKeys.end())
-      nearestMsg(leaf, kSpeciesKeys, "of [[species]]");
+    if (std::find(allowed.begin(), allowed.end(), leaf) == allowed.end())
+      nearestMsg(leaf, allowed, "of [[" + name + "]]");
   } else {
     const Keys& allowed = *tableKeys(parts[0]);
     if (parts.size() != 2)

@@ -150,6 +150,20 @@ Scene withMoldSpecies(const Scene& s) {
     b.rolling_damping = s.wall.rolling_damping;
     e.species.push_back(b);
   }
+  // [[pair]]: the wall index moves past the beads, which are wall material: a (species, wall)
+  // override also holds for that species against the floor and lid beads.
+  const int ns = int(s.species.size()), wall = int(e.species.size());
+  e.pairs.clear();
+  for (PairSpec p : s.pairs) {
+    if (p.b != ns) {
+      e.pairs.push_back(p);
+      continue;
+    }
+    for (const int w : {ns, ns + 1, wall}) {
+      p.b = w;
+      e.pairs.push_back(p);
+    }
+  }
   return e;
 }
 
@@ -355,6 +369,8 @@ void finishShearCell(const Scene& s, SceneSetup& out) {
       if (plasticNormal(s)) {
         const double ya = A.yield_stress, yb = B.yield_stress;
         py = ya > 0 && yb > 0 ? std::min(ya, yb) : std::max(ya, yb);
+        for (const PairSpec& p : e.pairs)  // a [[pair]] yield_stress replaces the rule
+          if (p.yield_stress && p.a == int(a) && p.b == int(b)) py = *p.yield_stress;
       }
       if (py > 0) {
         const double dy = std::pow(M_PI * py / (2 * Es), 2) * Rs;

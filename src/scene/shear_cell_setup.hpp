@@ -52,7 +52,8 @@ struct ShearLayout {
   double load_overlap = 0;       ///< predicted overlap under the full load / smallest radius [-]
 };
 
-/// The scene as the engine runs it: the bed species followed by the two bead species.
+/// The scene as the engine runs it: the bed species followed by the two bead species ([[pair]]
+/// overrides with the wall hold for the beads too; the wall index is the last).
 Scene withMoldSpecies(const Scene& s);
 
 /// Geometry, particles, walls (out.domain, out.walls, out.init, out.shear, out.end_time).

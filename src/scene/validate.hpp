@@ -59,4 +59,11 @@ extern const Keys kProbeKeys;
 /// run.gravity off (and refuses it through `run`, the [run] Reader, when given).
 void validateProbe(Scene& s, const toml::table* t, const Reader& run);
 
+/// The keys of [[pair]] (src/scene/pair_keys.cpp); also the --set schema of pair.<index>.<key>.
+extern const Keys kPairKeys;
+
+/// [[pair]] (optional, any kind): per-pair overrides read into s.pairs. Needs the species, the
+/// model (the ranges follow the effects, as for [[species]]) already read.
+void validatePairs(Scene& s, const toml::table& root, const Reader& top);
+
 }  // namespace dem::scene_detail
