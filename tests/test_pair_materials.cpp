@@ -277,19 +277,24 @@ TEST(PairMaterials, PairFrictionSetsTheSlidingDecelerationOfASphereOnThePlane) {
     using HM = Model<HertzNormal, MindlinTangential>;
     Simulation<Kokkos::DefaultHostExecutionSpace, HM> sim(init, dom, walls, table, 2, prm);
     const double t_roll = 2 * v0 / (7 * mu * kG), t_half = 0.5 * t_roll;
-    double v_half = -1, t_stick = -1, v = 0, wz = 0;
+    double v_half = 0, t_stick = -1, v = 0, wz = 0;
+    bool half_seen = false;
     while (sim.time() < 1.3 * t_roll) {
       sim.step();
       auto vh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().v);
       auto wh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().w);
       v = double(vh(0, 0));
       wz = double(wh(0, 2));
-      if (v_half < 0 && sim.time() >= t_half) v_half = v - (v0 - mu * kG * sim.time());  // error vs v0 - mu g t
+      if (!half_seen && sim.time() >= t_half) {  // the error against v0 - mu g t
+        v_half = v - (v0 - mu * kG * sim.time());
+        half_seen = true;
+      }
       if (t_stick < 0 && v + wz * kR <= 1e-3 * v0) t_stick = sim.time();
     }
     std::printf("species %d, mu %.2f: velocity error at t_roll/2 %.3g m/s (mu g t = %.4g m/s); slip ends at %.6g s "
                 "(analytic %.6g s); v = %.5f v0\n",
                 species, mu, v_half, mu * kG * t_half, t_stick, t_roll, v / v0);
+    ASSERT_TRUE(half_seen);
     EXPECT_LT(std::abs(v_half), 0.02 * mu * kG * t_half);  // the rule (or the override) would miss by 150 % (60 %)
     EXPECT_NEAR(t_stick, t_roll, 0.02 * t_roll);
     EXPECT_NEAR(v / v0, 5.0 / 7.0, 0.005);
