@@ -315,7 +315,7 @@ LoopCheck checkLoop(const ProbeRun& r, bool classical) {
       prev = &s;
       continue;
     }
-    EXPECT_NEAR(s.Fn, Fn, 1e-6 * Fn) << "the Hertz force is constant during the loop";
+    EXPECT_NEAR(s.Fn, Fn, (kDouble ? 1e-6 : 1e-3) * Fn) << "the Hertz force is constant during the loop";
     const double du = s.u - prev->u;
     if (du != 0 && (du > 0) != (d > 0)) {  // the sense changed: a reversal at the previous sample
       u_r = prev->u;
