@@ -4,6 +4,10 @@
 #   make asan   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer (CI runs it too)
 #   make test-float  the test suite in single precision (the `float` preset; CI runs it too)
 PRESET ?= openmp
+# ctest -j N runs N tests at once, each with OpenMP threads: idle threads spinning (libgomp's default
+# wait policy) steal the cores the other tests need. Passive waiting took the float suite from 68 s to
+# 39 s and the OpenMP suite from 105 s to 82 s on 2 cores (ctest -j2, one run each).
+TEST_ENV = OMP_PROC_BIND=false OMP_WAIT_POLICY=passive
 JOBS ?= $(shell nproc)
 SCENE ?= scenes/tumbler.toml
 OUT ?= runs/tumbler
@@ -28,10 +32,10 @@ run: configure
 	OMP_PROC_BIND=false build/$(PRESET)/dem run $(SCENE) --out $(OUT) --force $(RUN_ARGS)
 
 test: build setup-serial
-	cd build/$(PRESET) && OMP_PROC_BIND=false ctest --output-on-failure -j $(JOBS)
+	cd build/$(PRESET) && $(TEST_ENV) ctest --output-on-failure -j $(JOBS)
 	@cmake --preset serial -DDEM_ENABLE_BENCH=OFF >/dev/null
 	@cmake --build --preset serial -j $(JOBS)
-	cd build/serial && ctest --output-on-failure -j $(JOBS)
+	cd build/serial && $(TEST_ENV) ctest --output-on-failure -j $(JOBS)
 
 bench: setup
 	@cmake --preset bench >/dev/null
@@ -48,7 +52,7 @@ asan: setup
 test-float: setup
 	@cmake --preset float -DDEM_ENABLE_BENCH=OFF >/dev/null
 	@cmake --build --preset float --target dem dem_tests -j $(JOBS)
-	cd build/float && OMP_PROC_BIND=false ctest --output-on-failure -j $(JOBS) -E '^science\.'
+	cd build/float && $(TEST_ENV) ctest --output-on-failure -j $(JOBS) -E '^science\.'
 
 clean:
 	rm -rf build

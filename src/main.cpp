@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
   opt.out_dir = out_dir;
   opt.resume = resume;
   if (!dem::backendAvailable(opt.backend)) {
-    std::cerr << "dem: error: --backend " << backend << " is not compiled into this Kokkos; available:\n"
+    std::cerr << "dem: error: --backend " << backend << " is not compiled into this build; available:\n"
               << dem::compiledPhysics();
     return 2;
   }

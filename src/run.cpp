@@ -18,7 +18,7 @@ const char* backendName(Backend b) { return b == Backend::Serial ? "serial" : "o
 
 bool backendAvailable(Backend b) {
   if (b == Backend::Serial) {
-#if defined(KOKKOS_ENABLE_SERIAL)
+#if defined(KOKKOS_ENABLE_SERIAL) && !(defined(DEM_NO_SERIAL_DISPATCH) && defined(KOKKOS_ENABLE_OPENMP))
     return true;
 #endif
     return false;

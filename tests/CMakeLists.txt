@@ -6,6 +6,18 @@ target_link_libraries(dem_tests PRIVATE dem::core GTest::gtest)
 target_compile_definitions(dem_tests PRIVATE DEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              DEM_BINARY="$<TARGET_FILE:dem>")
 add_dependencies(dem_tests dem)
+# The test files share their template instantiations (Simulation<Exec, Model>, the kernels): compiled
+# in two batches (one per core on CI's 2) they are instantiated twice instead of once per file.
+# Measured (Serial-only preset, ninja -j2, dem_tests after dem_core): 183 s wall / 325 s CPU file by
+# file, 92 s / 150 s in two batches. DEM_UNITY_TESTS=OFF compiles file by file (a clearer first error
+# while writing a test; every file has its own namespace so that both ways compile).
+option(DEM_UNITY_TESTS "Compile the test files in unity batches (faster CI builds)" ON)
+if(DEM_UNITY_TESTS)
+  set_target_properties(dem_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE BATCH
+                                             UNITY_BUILD_BATCH_SIZE 15)
+  # It defines DEM_FUZZ_THROW_ON_VIOLATION before its first include.
+  set_source_files_properties(test_fuzz_smoke.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 gtest_discover_tests(dem_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false")
 
 # The tumbler reproduction study in quick mode (bench/science/tumbler_study.py): every case runs a few

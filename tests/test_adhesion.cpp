@@ -20,6 +20,8 @@
 #include "dem/laws/linear_coulomb.hpp"
 #include "dem/laws/restitution.hpp"
 
+namespace t_adhesion {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 
@@ -619,3 +621,5 @@ TEST(Adhesion, LawsRunInsideKernels) {
 }
 
 }  // namespace
+
+}  // namespace t_adhesion

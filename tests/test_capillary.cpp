@@ -15,6 +15,8 @@
 #include "dem/laws/capillary.hpp"
 #include "dem/laws/lubrication.hpp"
 
+namespace t_capillary {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using namespace dem::cohesion;
@@ -479,3 +481,5 @@ TEST(Lubrication, SymmetryAndFrame) {
 }
 
 }  // namespace
+
+}  // namespace t_capillary

@@ -14,6 +14,8 @@
 #include "setup_scene.hpp"
 #include "simulation.hpp"
 
+namespace t_checkpoint {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 namespace fs = std::filesystem;
@@ -104,3 +106,5 @@ TEST(Checkpoint, CorruptAndTruncatedFilesAreRefused) {
 }
 
 }  // namespace
+
+}  // namespace t_checkpoint

@@ -49,6 +49,15 @@ std::string tmpDir(const std::string& name) {
   return p.string();
 }
 
+/// Whether this build runs --backend serial (the asan and float presets compile the drivers for
+/// OpenMP only: DEM_SERIAL_DISPATCH=OFF).
+bool hasSerial() {
+  static const bool has = runDem("info").output.find("backends: serial") != std::string::npos;
+  return has;
+}
+/// One thread: Serial, or OpenMP on one thread where the build has no Serial drivers.
+std::string oneThread() { return hasSerial() ? "--backend serial" : "--backend openmp --threads 1"; }
+
 nlohmann::json summary(const std::string& dir) {
   std::ifstream in(dir + "/summary.json");
   return nlohmann::json::parse(in);
@@ -155,14 +164,16 @@ void expectBitwiseEqual(const dem::SnapshotRecord& a, const dem::SnapshotRecord&
 }
 
 TEST(Cli, SerialAndOpenMPOneAndTwoThreadsAreBitwiseIdentical) {
-  const auto serial = finalState("--backend serial", "bitwise_serial");
+  // The reference: Serial, or OpenMP on one thread in a build without the Serial drivers.
+  const auto ref = finalState(oneThread(), "bitwise_ref");
   // The run must actually have moved (so equality is not trivial).
   const auto initial = dem::readSnapshot(
-      (fs::temp_directory_path() / ("dem_cli_" + std::to_string(::getpid())) / "bitwise_serial/particles.h5").string(), 0);
-  ASSERT_NE(0, std::memcmp(serial.v.data(), initial.v.data(), serial.v.size() * sizeof(double)));
+      (fs::temp_directory_path() / ("dem_cli_" + std::to_string(::getpid())) / "bitwise_ref/particles.h5").string(), 0);
+  ASSERT_NE(0, std::memcmp(ref.v.data(), initial.v.data(), ref.v.size() * sizeof(double)));
   if (std::string(runDem("info").output).find("openmp") == std::string::npos) GTEST_SKIP() << "no OpenMP backend";
-  expectBitwiseEqual(serial, finalState("--backend openmp --threads 1", "bitwise_omp1"), "serial vs openmp(1)");
-  expectBitwiseEqual(serial, finalState("--backend openmp --threads 2", "bitwise_omp2"), "serial vs openmp(2)");
+  if (hasSerial()) expectBitwiseEqual(ref, finalState("--backend openmp --threads 1", "bitwise_omp1"), "serial vs openmp(1)");
+  expectBitwiseEqual(ref, finalState("--backend openmp --threads 2", "bitwise_omp2"),
+                     hasSerial() ? "serial vs openmp(2)" : "openmp(1) vs openmp(2)");
 }
 
 TEST(Cli, BadSceneIsRefusedWithFileKeyAndExitCode2) {
@@ -269,6 +280,8 @@ TEST(Cli, SigkilledRunLeavesEveryListedSnapshotReadable) {
 // --- LAMMPS data files: kind = "box", tumbler from a data file, final.data ---
 #include "io/lammps_data.hpp"
 
+namespace t_cli {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 
 /// Two spheres of radius r, density rho, at x1 and x2 (y = z = mid-box), velocities vx1, vx2.
@@ -312,7 +325,7 @@ TEST(CliData, PeriodicBoxRunsAndReportsTimingAndFinalData) {
   const std::string scene = writeCase("box_pair", boxScene("[true, true, true]", 20, "skin = 0.1"),
                                       pair(L, r, 0.5 * L - r + 2.5e-5, 0.5 * L + r - 2.5e-5, 0, 0));  // overlapping
   const std::string out = tmpDir("box_pair");
-  const Result res = runDem("run " + scene + " --quiet --backend serial --out " + out);
+  const Result res = runDem("run " + scene + " --quiet " + oneThread() + " --out " + out);
   ASSERT_EQ(res.rc, 0) << res.output;
   const auto j = summary(out);
   EXPECT_EQ(j["kind"], "box");
@@ -326,7 +339,7 @@ TEST(CliData, PeriodicBoxRunsAndReportsTimingAndFinalData) {
   EXPECT_NEAR(t["particle_steps_per_second"].get<double>(), 2.0 * 20 / loop, 1e-9 * 2 * 20 / loop);
   EXPECT_NEAR(t["ns_per_particle_step"].get<double>(), 1e9 * loop / 40, 1e-6 * loop / 40 * 1e9);
   EXPECT_EQ(t["threads"].get<int>(), 1);
-  EXPECT_EQ(t["backend"], "serial");
+  EXPECT_EQ(t["backend"], hasSerial() ? "serial" : "openmp");
   EXPECT_GE(j["final_listed_pairs"].get<long>(), 1);  // the pair stays listed (within the skin)
   EXPECT_GE(j["final_listed_pairs"].get<long>(), j["final_contacts"].get<long>());
   EXPECT_GT(j["kinetic_energy"]["translational"].get<double>(), 0.0);  // the overlap pushed them apart
@@ -422,7 +435,7 @@ TEST(CliData, WallClockCheckpointCadenceWritesResumableCheckpoints) {
   const double L = 8e-3, r = 1e-3;
   const auto d = pair(L, r, 0.5 * L - r + 2.5e-5, 0.5 * L + r - 2.5e-5, 0.01, -0.02);
   const std::string scene = writeCase("ckw", boxScene("[true, true, true]", 40, ""), d);
-  const std::string common = " --quiet --backend serial --set run.snapshot_interval=0 --out ";
+  const std::string common = " --quiet " + oneThread() + " --set run.snapshot_interval=0 --out ";
   const std::string straight = tmpDir("ckw_straight"), timed = tmpDir("ckw_timed"), resumed = tmpDir("ckw_resumed");
   ASSERT_EQ(runDem("run " + scene + common + straight).rc, 0);
   const Result t = runDem("run " + scene + " --set run.checkpoint_wall_interval=1e-9" + common + timed);
@@ -439,3 +452,5 @@ TEST(CliData, WallClockCheckpointCadenceWritesResumableCheckpoints) {
   EXPECT_EQ(bad.rc, 2);
   EXPECT_NE(bad.output.find("checkpoint_wall_interval"), std::string::npos) << bad.output;
 }
+
+}  // namespace t_cli

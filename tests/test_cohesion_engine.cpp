@@ -11,6 +11,8 @@
 #include "setup_scene.hpp"
 #include "simulation.hpp"
 
+namespace t_cohesion_engine {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using Exec = Kokkos::Serial;  // small systems: launch overhead, not work, would dominate OpenMP
@@ -91,3 +93,5 @@ TEST(CohesionEngine, LiquidBridgeCapturesASlowPairThatADryPairBouncesOff) {
 }
 
 }  // namespace
+
+}  // namespace t_cohesion_engine

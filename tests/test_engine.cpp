@@ -10,6 +10,8 @@
 #include "dem/laws/thornton.hpp"
 #include "simulation.hpp"
 
+namespace t_engine {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using Exec = Kokkos::DefaultHostExecutionSpace;
@@ -171,3 +173,5 @@ TEST(Engine, SphereInsideTheDrumIsDraggedByTheRotatingWall) {
 }
 
 }  // namespace
+
+}  // namespace t_engine

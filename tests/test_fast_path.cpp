@@ -22,6 +22,8 @@
 #include "dem/laws/thornton.hpp"
 #include "simulation.hpp"
 
+namespace t_fast_path {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 
@@ -382,3 +384,5 @@ TEST(FastPairPass, FarPeriodicImageAndOverflowFallBackToTheReference) {
 }
 
 }  // namespace
+
+}  // namespace t_fast_path

@@ -19,6 +19,8 @@
 #include <typeinfo>
 #include <vector>
 
+namespace t_fuzz_smoke {  // one namespace per file: the tests compile in unity batches
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -317,3 +319,5 @@ TEST(FuzzSmoke, FoundInputsAreRefused) {
     EXPECT_EQ(dem::fuzz::stats.timestep_ok, before.timestep_ok) << c.what << " must be refused";
   }
 }
+
+}  // namespace t_fuzz_smoke

@@ -26,6 +26,8 @@
 #include "run_impl.hpp"
 #include "scene.hpp"
 
+namespace t_impact_report {  // one namespace per file: the tests compile in unity batches
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -367,3 +369,5 @@ TEST(ImpactReport, WetImpactEndsAtTheBridgesRuptureNotAtSurfaceSeparation) {
 }
 
 }  // namespace
+
+}  // namespace t_impact_report

@@ -23,6 +23,8 @@
 #include "scene.hpp"
 #include "setup_scene.hpp"
 
+namespace t_initial_state {  // one namespace per file: the tests compile in unity batches
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -428,3 +430,5 @@ TEST(InitialState, MixedStartIsWithinTheBinomialExpectationOfItsCells) {
               eb.sd / (2 * std::sqrt(eb.is2)), eb.cells);
   EXPECT_GT(eb.measured_is * eb.measured_is, eb.is2 + 3 * eb.sd);
 }
+
+}  // namespace t_initial_state

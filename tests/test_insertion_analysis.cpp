@@ -10,6 +10,8 @@
 #include "analysis.hpp"
 #include "insertion.hpp"
 
+namespace t_insertion_analysis {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 using dem::SpeciesSpec;
@@ -290,3 +292,5 @@ TEST(Analysis, AngleOfReposeRecoversTilt) {
   for (double x : {-0.01, 0.0, 0.012}) b.x.push_back(x), b.y.push_back(std::tan(kPi / 6) * x + 8 * d), b.r.push_back(0.5 * d);
   EXPECT_NEAR(dem::dynamicAngleOfRepose(b.x, b.y, b.r, R), 30.0, 1.0);
 }
+
+}  // namespace t_insertion_analysis

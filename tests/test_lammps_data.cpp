@@ -19,6 +19,8 @@
 #include "io/lammps_data.hpp"
 #include "scene.hpp"
 
+namespace t_lammps_data {  // one namespace per file: the tests compile in unity batches
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -262,3 +264,5 @@ TEST(LammpsData, BadFilesOnDiskNameTheFileAndLine) {
   EXPECT_NE(errorOf([&] { dem::readLammpsData(missing); }).find(missing + ": cannot open"), std::string::npos);
   EXPECT_NE(errorOf([&] { dem::readLammpsData(kBadData); }).find("not a regular file"), std::string::npos);
 }
+
+}  // namespace t_lammps_data

@@ -17,6 +17,8 @@
 #include "dem/laws/restitution.hpp"
 #include "dem/laws/thornton.hpp"
 
+namespace t_laws {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 
@@ -578,3 +580,5 @@ TEST(Math, CbrtPositiveMatchesLibm) {
   EXPECT_NEAR(math::cbrtPositive(real(0.125)), real(0.5), 2 * std::numeric_limits<real>::epsilon());
   EXPECT_NEAR(math::cbrtPositive(real(1)), real(1), 2 * std::numeric_limits<real>::epsilon());
 }
+
+}  // namespace t_laws

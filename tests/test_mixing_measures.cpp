@@ -12,6 +12,8 @@
 #include "output/images.hpp"
 #include "output/montage.hpp"
 
+namespace t_mixing_measures {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 
 /// Equal spheres of two species on a square lattice filling a disc; `pick(x, y, rng)` chooses the species.
@@ -99,3 +101,5 @@ TEST(MixingMeasures, MontageOfPngs) {
     EXPECT_NE(std::string(e.what()).find("missing.png"), std::string::npos);
   }
 }
+
+}  // namespace t_mixing_measures

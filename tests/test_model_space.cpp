@@ -22,6 +22,8 @@
 #include "setup_scene.hpp"
 #include "simulation.hpp"
 
+namespace t_model_space {  // one namespace per file: the tests compile in unity batches
+
 namespace fs = std::filesystem;
 using namespace dem;
 
@@ -262,3 +264,5 @@ TEST(ModelSpace, RollingKeysAreCheckedLikeEveryOther) {
   refused(bad, {"rolling_friction", "1.5"});
   fs::remove_all(dir);
 }
+
+}  // namespace t_model_space

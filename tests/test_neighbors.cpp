@@ -15,6 +15,8 @@
 #include "kernels/history_remap.hpp"
 #include "kernels/reorder.hpp"
 
+namespace t_neighbors {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using Mem = Kokkos::HostSpace;
@@ -369,3 +371,5 @@ TEST(NeighborsDeterminism, SerialAndOpenMPListsAreIdentical) {
 }
 
 }  // namespace
+
+}  // namespace t_neighbors

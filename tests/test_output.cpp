@@ -24,6 +24,8 @@
 #include "output/series.hpp"
 #include "output/snapshot_writer.hpp"
 
+namespace t_output {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 
 /// A fresh directory under /tmp, removed with its contents at scope exit.
@@ -470,3 +472,5 @@ TEST(Output, CsvAndJsonRoundTrip) {
   EXPECT_EQ(back["nested"]["dt"].get<double>(), 1.0 / 3.0);
   EXPECT_FALSE(fileExists(dir + "/summary.json.tmp"));
 }
+
+}  // namespace t_output

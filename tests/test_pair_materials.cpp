@@ -19,6 +19,8 @@
 #include "simulation.hpp"
 #include "test_util.hpp"
 
+namespace t_pair_materials {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using dem::test::errorOf;
@@ -300,3 +302,5 @@ TEST(PairMaterials, PairFrictionSetsTheSlidingDecelerationOfASphereOnThePlane) {
     EXPECT_NEAR(v / v0, 5.0 / 7.0, 0.005);
   }
 }
+
+}  // namespace t_pair_materials

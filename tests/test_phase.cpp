@@ -19,6 +19,8 @@
 #include "output/phase_diagram.hpp"
 #include "scene.hpp"
 
+namespace t_phase {  // one namespace per file: the tests compile in unity batches
+
 namespace ph = dem::phase;
 
 namespace {
@@ -281,3 +283,5 @@ TEST(Phase, CommandLine) {
   EXPECT_EQ(g.rc, 0) << g.output;
   EXPECT_TRUE(std::filesystem::exists(png));
 }
+
+}  // namespace t_phase

@@ -26,6 +26,8 @@
 #include "scene.hpp"
 #include "test_util.hpp"
 
+namespace t_probe {  // one namespace per file: the tests compile in unity batches
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -202,7 +204,9 @@ TEST(Probe, CapillaryBridgeForceAndRuptureGap) {
 
   // A bridge forms only on contact: nothing acts while the spheres approach from 1 um.
   for (const dem::ProbeSample& s : r.rows)
-    if (s.phase == dem::ProbePhase::Approach && s.gap > 0) EXPECT_FALSE(s.acting) << "gap " << s.gap;
+    if (s.phase == dem::ProbePhase::Approach && s.gap > 0) {
+      EXPECT_FALSE(s.acting) << "gap " << s.gap;
+    }
 
   // Rupture: at S_c of the Laplace-Young branch, within one step; Lian, Thornton & Adams (1993)
   // S_c = (1 + theta/2) V^(1/3) is a fit good to ~2 % up to 40 deg (docs/cohesion-capillary.md
@@ -535,3 +539,5 @@ TEST(Probe, APathTooFastForTheLawsResolutionIsRefusedBeforeAnyOutput) {
   const dem::Scene slow = dem::parseScene(probeScene(kOk + "hold_time = 1.0e3\n"), "long.toml");
   expectAll(dem::test::errorOf([&] { dem::runScene(slow, opt); }), {"long.toml", "key 'probe'", "steps", "at most"});
 }
+
+}  // namespace t_probe

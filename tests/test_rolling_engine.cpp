@@ -13,6 +13,8 @@
 #include "dem/rolling_set.hpp"
 #include "simulation.hpp"
 
+namespace t_rolling_engine {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using Exec = Kokkos::DefaultHostExecutionSpace;
@@ -176,3 +178,5 @@ TEST(RollingEngine, EpsdRollingHistoryRestartsBitwise) {
   none.save(c0);
   EXPECT_THROW(b.restore(c0), std::runtime_error);
 }
+
+}  // namespace t_rolling_engine

@@ -33,6 +33,8 @@
 
 #include "dem/laws/rolling.hpp"
 
+namespace t_rolling_law {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 
@@ -571,3 +573,5 @@ TEST(RollingLaw, SharedTangentialHelpersHandleSubnormalVectors) {
   }
   EXPECT_LT(double(norm(detail::safeUnit(Vec3{real(3), real(4), real(0)}) - Vec3{real(0.6), real(0.8), real(0)})), 1e-6);
 }
+
+}  // namespace t_rolling_law

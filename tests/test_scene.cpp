@@ -590,6 +590,8 @@ TEST(Scene, CohesionRulesAreEnforcedThroughSetToo) {
 #include "io/lammps_data.hpp"
 #include "setup_scene.hpp"
 
+namespace t_scene {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 
 /// A fresh directory with `scene.toml` (text) and `atoms.data` (a LAMMPS data file of `d`).
@@ -1077,3 +1079,5 @@ TEST(SceneShearCell, RangesAndGeometryAreChecked) {
   EXPECT_EQ(s.species.size(), 1u);
   EXPECT_EQ(s.species[0].fraction, 1.0);
 }
+
+}  // namespace t_scene

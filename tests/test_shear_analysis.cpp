@@ -24,6 +24,8 @@
 #include "output/images.hpp"
 #include "output/shear_figures.hpp"
 
+namespace t_shear_analysis {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -434,3 +436,5 @@ TEST(ShearFigures, RejectBadInputNamingTheArgument) {
             std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(out));
 }
+
+}  // namespace t_shear_analysis

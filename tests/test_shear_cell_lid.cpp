@@ -15,6 +15,8 @@
 #include "dem/laws/mindlin.hpp"
 #include "simulation.hpp"
 
+namespace t_shear_cell_lid {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using Exec = Kokkos::DefaultHostExecutionSpace;
@@ -246,3 +248,5 @@ TEST(ShearCellLid, MovesStreamwiseAtItsSpeedAndRestartsBitwise) {
 }
 
 }  // namespace
+
+}  // namespace t_shear_cell_lid

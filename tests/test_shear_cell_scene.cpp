@@ -18,6 +18,8 @@
 #include "setup_scene.hpp"
 #include "test_util.hpp"
 
+namespace t_shear_cell_scene {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using dem::test::errorOf;
@@ -207,3 +209,5 @@ TEST(ShearCellScene, PhasePredictionUsesTheLidSpeedOverTheBedHeight) {
 }
 
 }  // namespace
+
+}  // namespace t_shear_cell_scene

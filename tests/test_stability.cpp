@@ -26,6 +26,8 @@
 #include "simulation.hpp"
 #include "timestep.hpp"
 
+namespace t_stability {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 using Exec = Kokkos::Serial;  // few particles: thread start-up would dominate
@@ -1032,3 +1034,5 @@ TEST(Stability, ElasticFrictionlessEnergyDriftOver1e5Steps) { EXPECT_LT(energyDr
 TEST(Stability, DISABLED_ElasticFrictionlessEnergyDriftOver1e6Steps) { EXPECT_LT(energyDrift(1000000), 1e-3); }
 
 }  // namespace
+
+}  // namespace t_stability

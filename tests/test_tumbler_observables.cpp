@@ -26,6 +26,8 @@
 #include "setup_scene.hpp"
 #include "simulation.hpp"
 
+namespace t_tumbler_observables {  // one namespace per file: the tests compile in unity batches
+
 namespace {
 using namespace dem;
 namespace fs = std::filesystem;
@@ -389,3 +391,5 @@ TEST(TumblerObservables, DriverWritesTheObservablesAndStopsAtTheCapOrWhenStation
   }
   fs::remove_all(fs::path(plain).parent_path());
 }
+
+}  // namespace t_tumbler_observables
