@@ -7,9 +7,12 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 set(DEM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                    -fno-omit-frame-pointer -g)
-add_executable(scene_fuzzer scene_fuzzer.cpp
+# The scene kinds' key readers and set-ups (src/scene/), the model space the parser checks laws against.
+file(GLOB DEM_FUZZ_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/scene/*.cpp)
+add_executable(scene_fuzzer scene_fuzzer.cpp ${DEM_FUZZ_SCENE_SOURCES}
                ${CMAKE_SOURCE_DIR}/src/scene.cpp ${CMAKE_SOURCE_DIR}/src/timestep.cpp
-               ${CMAKE_SOURCE_DIR}/src/setup_scene.cpp ${CMAKE_SOURCE_DIR}/src/insertion.cpp)
+               ${CMAKE_SOURCE_DIR}/src/setup_scene.cpp ${CMAKE_SOURCE_DIR}/src/insertion.cpp
+               ${CMAKE_SOURCE_DIR}/src/model/model_space.cpp)
 target_include_directories(scene_fuzzer PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/include
                                                 ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(scene_fuzzer PRIVATE ${DEM_FUZZ_FLAGS})

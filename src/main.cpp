@@ -1,5 +1,5 @@
 // The `dem` command line: `dem run SCENE.toml [--set key=value]... [--out DIR] [--force]
-// [--threads N] [--backend serial|openmp]` and `dem info`. CLI11 parses; errors go to stderr
+// [--threads N] [--backend serial|openmp]`, `dem info`, `dem phase` and `dem mix`. CLI11 parses; errors go to stderr
 // with exit code 2 (bad input) or 1 (run failure).
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
@@ -8,6 +8,7 @@
 #include <iostream>
 #include <thread>
 
+#include "analysis/cell_size.hpp"
 #include "analysis/phase.hpp"
 #include "checkpoint.hpp"
 #include "output/phase_diagram.hpp"
@@ -71,6 +72,17 @@ int phaseCommand(const std::string& scene_path, const std::vector<std::string>& 
   return 0;
 }
 
+/// `dem mix`: the IS of a tumbler run's snapshots at several cell sizes, as CSV on stdout.
+int mixCommand(const std::string& index, const std::vector<double>& cells, double from) {
+  try {
+    std::cout << dem::cellSizeCsv(dem::cellSizeScan(index, cells, from));
+  } catch (const std::exception& e) {
+    std::cerr << "dem: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,6 +125,16 @@ int main(int argc, char** argv) {
   ph->add_option("--alpha", ph_alpha, "diagram without a scene: density ratio rho1/rho2 (default 1)")
       ->check(CLI::PositiveNumber);
 
+  auto* mix = app.add_subcommand("mix", "intensity of segregation of a tumbler run's snapshots at several cell sizes "
+                                       "(CSV on stdout: how much IS depends on the cells)");
+  std::string mix_index;
+  std::vector<double> mix_cells{2.0, 3.0, 4.0, 6.0};
+  double mix_from = 0;
+  mix->add_option("particles", mix_index, "the run's particles.h5")->required()->check(CLI::ExistingFile);
+  mix->add_option("--cells", mix_cells, "cell sizes in large-particle diameters (default 2 3 4 6; the run's: 3)")
+      ->delimiter(',');
+  mix->add_option("--from", mix_from, "only snapshots from this simulated time on [s]")->check(CLI::NonNegativeNumber);
+
   CLI11_PARSE(app, argc, argv);
 
   if (info->parsed()) {
@@ -124,6 +146,7 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  if (mix->parsed()) return mixCommand(mix_index, mix_cells, mix_from);
   if (ph->parsed()) return phaseCommand(ph_scene, ph_sets, ph_shear, ph_lambda2, ph_json, ph_diagram, ph_kind, ph_alpha);
 
   dem::Scene scene;

@@ -34,6 +34,9 @@ std::string compiledPhysics() {
   os << "backends:";
   if (backendAvailable(Backend::Serial)) os << " serial";
   if (backendAvailable(Backend::OpenMP)) os << " openmp";
+#if defined(KOKKOS_ENABLE_SERIAL) && defined(DEM_NO_SERIAL_DISPATCH) && defined(KOKKOS_ENABLE_OPENMP)
+  os << " (serial: drivers not compiled, DEM_SERIAL_DISPATCH=OFF)";
+#endif
 #if defined(DEM_SINGLE_PRECISION)
   os << "\nprecision: float (positions double)\n";
 #else

@@ -5,7 +5,10 @@ add_executable(dem_tests ${DEM_TEST_SOURCES} main.cpp)
 target_link_libraries(dem_tests PRIVATE dem::core GTest::gtest)
 target_compile_definitions(dem_tests PRIVATE DEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              DEM_BINARY="$<TARGET_FILE:dem>")
-add_dependencies(dem_tests dem)
+# The tests run the dem binary (DEM_BINARY): linking dem_tests waits for it, compiling its objects
+# does not (add_dependencies would hold every test object back until dem is linked, which put the
+# library's biggest file and the tests' unity batches one after the other on CI's 2 cores).
+set_property(TARGET dem_tests APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:dem>)
 # The test files share their template instantiations (Simulation<Exec, Model>, the kernels): compiled
 # in two batches (one per core on CI's 2) they are instantiated twice instead of once per file.
 # Measured (Serial-only preset, ninja -j2, dem_tests after dem_core): 183 s wall / 325 s CPU file by

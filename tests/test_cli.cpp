@@ -69,6 +69,7 @@ TEST(Cli, InfoListsBackendsAndPhysics) {
   const Result r = runDem("info");
   ASSERT_EQ(r.rc, 0) << r.output;
   EXPECT_NE(r.output.find("Kokkos 3."), std::string::npos) << r.output;
+  // Serial is in every build: as a backend, or (DEM_SERIAL_DISPATCH=OFF) named as left out.
   EXPECT_NE(r.output.find("serial"), std::string::npos);
   // The model space, from the registry: every law by its name, and the count of combinations that run.
   EXPECT_NE(r.output.find("model space"), std::string::npos) << r.output;

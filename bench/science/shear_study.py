@@ -10,10 +10,12 @@ a cut-off session still leaves a table of what is done):
   7.6e                wet at 0.02 rps (Bo_g dominant), 5 s (the source ran it 2 h instead of 1 h:
                       twice the time, ~1/4.5 of the strain);
   7.6a-slow           our control: 7.6a at 0.02 rps, 5 s (the source compares 7.6e with the fast 7.6a);
+  7.6a/c/e-mixed      the same three started mixed (shear_cell.initial = "mixed"): with the layered starts
+                      they bracket the asymptotic IS the runs do not reach (bracket.py);
   7.4a-d              dry and the three wettings, 3 s;
   7.4a-W2, 7.4c-W2    the second scale: twice the gap (shear_cell.width = 0.02 m, 10 large diameters), 3 s.
 Pairs (dry -> wet): 7.4a->7.4b, 7.4a->7.4c, 7.4a->7.4d, 7.6a->7.6c, 7.6a->7.6e, 7.6a-slow->7.6e,
-7.4a-W2->7.4c-W2.
+7.4a-W2->7.4c-W2, 7.6a-mixed->7.6c-mixed. Brackets (layered, mixed): 7.6a, 7.6c, 7.6e; bracket.csv.
 
 Runs go to --runs (default runs/science/shear; not committed), the results to --out (default
 docs/science/shear, committed): table.csv (one row per pair), cases.csv (one row per case), table.md,
@@ -59,6 +61,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from tumbler_study import segments, window_stats  # noqa: E402  (the same resume layout and statistics)
+import bracket  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENES = os.path.join(ROOT, "scenes", "li2005")
@@ -67,11 +70,15 @@ NAN = float("nan")
 # case -> (scene, extra --set overrides, seconds of shearing in the full study, wet), most important first.
 SLOW = ["shear_cell.rps=0.02"]
 W2 = ["shear_cell.width=0.02"]
+MIXED = ['shear_cell.initial="mixed"']
 CASES = {
     "7.6a": ("shear_7.6a.toml", [], 3.0, False),
     "7.6c": ("shear_7.6c.toml", [], 3.0, True),
     "7.6e": ("shear_7.6e.toml", [], 5.0, True),
     "7.6a-slow": ("shear_7.6a.toml", SLOW, 5.0, False),
+    "7.6e-mixed": ("shear_7.6e.toml", MIXED, 5.0, True),
+    "7.6c-mixed": ("shear_7.6c.toml", MIXED, 3.0, True),
+    "7.6a-mixed": ("shear_7.6a.toml", MIXED, 3.0, False),
     "7.4a": ("shear_7.4a.toml", [], 3.0, False),
     "7.4b": ("shear_7.4b.toml", [], 3.0, True),
     "7.4c": ("shear_7.4c.toml", [], 3.0, True),
@@ -92,7 +99,11 @@ PAIRS = [
     ("7.4a", "7.4c", 0.88, 0.59, 0.421, 0.357, 15.2, ""),
     ("7.4a", "7.4d", 0.88, 0.65, 0.421, 0.392, 6.89, ""),
     ("7.4a-W2", "7.4c-W2", 0.88, 0.59, 0.421, 0.357, 15.2, "source: 7.4a -> 7.4c"),
+    ("7.6a-mixed", "7.6c-mixed", 19.3, 2.02, 0.382, 0.407, -6.54, "mixed start; source: layered"),
 ]
+# (condition, layered start, mixed start): the two runs bracket the condition's asymptotic IS.
+BRACKETS = [("dry, 0.18 rps", "7.6a", "7.6a-mixed"), ("wet, 0.18 rps", "7.6c", "7.6c-mixed"),
+            ("wet, 0.02 rps", "7.6e", "7.6e-mixed")]
 FIGURES = ("is_vs_time.png", "change_vs_R.png", "end_states.png", "profiles.png")
 
 
@@ -240,7 +251,8 @@ def main():
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--duration", type=float, default=None,
                     help="seconds of shearing for every case (default: per case, 3-5 s; quick 0.05)")
-    ap.add_argument("--only", default="", help="comma-separated cases (default: all)")
+    ap.add_argument("--only", default="", help="comma-separated cases to run (default: all; the tables show every "
+                                               "case with results)")
     ap.add_argument("--fresh", action="store_true", help="delete the runs directory first (no resuming)")
     a = ap.parse_args()
     runs = a.runs or os.path.join(ROOT, "runs", "science", "shear_quick" if a.quick else "shear")
@@ -272,7 +284,9 @@ def main():
                 print("  FAILED: %s" % e, file=sys.stderr, flush=True)
     study_wall = time.time() - t_start
 
-    # Per case: the series over all segments and the asymptotic statistics of each quantity.
+    # Per case: the series over all segments and the asymptotic statistics of each quantity. Every case
+    # with results is analysed (--only chooses what runs, not what the tables show).
+    cases = list(CASES)
     info, timing = {}, {}
     for c in cases:
         segs = segments(runs, c)
@@ -302,6 +316,7 @@ def main():
             else:
                 walls.append(NAN)
         info[c] = {"stats": st, "summary": summ, "segments": len(segs),
+                   "is_end": bracket.end_value(t, cols.get("is_li", [])),
                    "lid_height_start": h[0] if h else NAN, "sheared_time": sheared,
                    "lid_travel": lid.get("speed_m_s", NAN) * sheared,
                    "phase": first_report(summ.get("phase_prediction")),
@@ -395,6 +410,22 @@ def main():
     wet_dd, wet_v = verdict("7.6c", "7.6e")
     dry_dd, dry_v = verdict("7.6a", "7.6a-slow")
 
+    # The asymptote bracketed by the layered and the mixed start, and what the brackets order.
+    def ends(c):
+        return {"end": info[c]["is_end"], "half": info[c]["stats"]["is_li"]} if c in info else None
+    brackets = {cond: bracket.bracket(ends(lay), ends(mix)) for cond, lay, mix in BRACKETS}
+    with open(os.path.join(out, "bracket.csv"), "w", newline="") as f:
+        wr = csv.writer(f)
+        wr.writerow(["condition", "layered", "mixed", "lower", "lower_sem", "upper", "upper_sem", "width",
+                     "width_sem", "closed", "notes"])
+        for cond, lay, mix in BRACKETS:
+            b = brackets[cond]
+            if b:
+                wr.writerow([cond, lay, mix, b["lower"], b["lower_sem"], b["upper"], b["upper_sem"], b["width"],
+                             b["width_sem"], b["closed"], "; ".join(b["notes"])])
+    orders = {(x, y): bracket.order(brackets[x], brackets[y])
+              for x, y in (("wet, 0.18 rps", "wet, 0.02 rps"), ("wet, 0.18 rps", "dry, 0.18 rps"))}
+
     def is_of(c):
         return pm(info[c]["stats"]["is_li"]) if c in info else "not run"
 
@@ -446,11 +477,29 @@ def main():
                 "(The source: 7.6c 0.407, 7.6e 0.342, dry 7.6a 0.382 at 0.18 rps only: the fast wet bed more segregated "
                 "than dry, -6.54 %%, the slow one more mixed, +10.47 %%; 7.6e ran twice as long, ~1/4.5 of the strain.)\n"
                 % (is_of("7.6c"), is_of("7.6e"), wet_v, is_of("7.6a"), is_of("7.6a-slow"), dry_v))
+        f.write("\n**The asymptote bracketed** (IS over the last eighth of the sheared time ± standard error: the mixed "
+                "start's is a lower bound, the layered start's an upper bound of the asymptotic IS while each moves "
+                "towards the other):\n\n| condition | mixed start (lower) | layered start (upper) | width | notes |\n"
+                "|---|---|---|---|---|\n")
+        for cond, lay, mix in BRACKETS:
+            b = brackets[cond]
+            if not b:
+                f.write("| %s | %s | %s | not run | |\n" % (cond, mix, lay))
+                continue
+            f.write("| %s | %s %s ± %s | %s %s ± %s | %s ± %s%s | %s |\n" % (
+                cond, mix, fmt(b["lower"]), fmt(b["lower_sem"]), lay, fmt(b["upper"]), fmt(b["upper_sem"]),
+                fmt(b["width"]), fmt(b["width_sem"]), " (closed)" if b["closed"] else "", "; ".join(b["notes"])))
+        for (x, y), (rel, sep) in orders.items():
+            f.write("\nAt the asymptote, %s against %s: %s.\n" % (x, y, {
+                ">": "the first is the more segregated (brackets apart by %.3f ± %.3f)" % sep if sep else "",
+                "<": "the first is the more mixed (brackets apart by %.3f ± %.3f)" % sep if sep else "",
+                "overlap": "not decided: the brackets overlap", "not run": "not run"}[rel]))
     json.dump({"study_wall_seconds_this_invocation": study_wall, "workers": a.workers, "quick": a.quick,
                "dem": os.path.abspath(a.dem),
                "machine": "%s, %d cores%s" % (os.uname().nodename, os.cpu_count(), cpu_model()), "cases": timing,
                "statistics": {c: info[c]["stats"] for c in info},
-               "harder_shearing": {"wet_fast_minus_slow": wet_dd, "dry_fast_minus_slow": dry_dd}},
+               "harder_shearing": {"wet_fast_minus_slow": wet_dd, "dry_fast_minus_slow": dry_dd},
+               "brackets": brackets, "bracket_order": {"%s vs %s" % k: v[0] for k, v in orders.items()}},
               open(os.path.join(out, "timing.json"), "w"), indent=1)
 
     # Figures (dem_figure: the engine's cairo plotting).

@@ -7,7 +7,8 @@ state, compared with the Bond-number phase prediction (`dem phase`).
 Runs (scenes/li2005/tumbler_6.8*.toml, one thread each, `--workers` at a time) go to --runs
 (default runs/science/tumbler; snapshots and checkpoints, not committed). The summarised results
 go to --out (default docs/science/tumbler, committed): table.csv, table.md, is_<case>.csv,
-is_vs_revolutions.png, change_vs_R.png (as fig. 20), end_states.png (as fig. 21), timing.json.
+is_vs_revolutions.png, change_vs_R.png (as fig. 20), end_states.png (as fig. 21), timing.json, and the
+cell-size check (cell_size.py, `dem mix`): cell_size.csv, cell_size_change_<dry>_<wet>.csv, cell_size.png.
 
 Resumable: a case with a summary.json is done; an interrupted one (Ctrl-C, SIGTERM or a killed
 session: every run writes checkpoint.h5 every 5 minutes of wall time) continues from its newest
@@ -32,6 +33,8 @@ import shutil
 import subprocess
 import sys
 import time
+
+import cell_size
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENES = os.path.join(ROOT, "scenes", "li2005")
@@ -248,6 +251,16 @@ def main():
                 "" if r["significant"] else " (within 2 sigma of 0)", ("yes" if r["sign_agrees"] else "**no**") if r["significant"] else "not resolved",
                 r["angle_dry_deg"], r["angle_dry_sd"], r["angle_wet_deg"], r["angle_wet_sd"],
                 r["source_is_dry"], r["source_is_wet"], r["source_change_percent"]))
+    # The cell size of eq. 6.11: IS and the change of the full-length pairs at other cells, same snapshots.
+    scans = {}
+    for c in [c for p in PAIRS if p[5] is None for c in p[:2]]:
+        if stats.get(c) and c not in scans:
+            rv, tm = read_series(runs, c, column="time")
+            t_from = next(t for r_, t in zip(rv, tm) if r_ >= stats[c]["window"][0] - 1e-9)
+            scans[c] = cell_size.scan_case(a.dem, segments(runs, c), t_from)
+    cell_md, cell_curves = cell_size.write_tables(scans, [(p[0], p[1]) for p in PAIRS if p[5] is None], out)
+    with open(os.path.join(out, "table.md"), "a") as f:
+        f.write("\n" + cell_md)
     json.dump({"study_wall_seconds_this_invocation": study_wall, "revolutions": revs, "workers": a.workers,
                "machine": "%s, %d cores" % (os.uname().nodename, os.cpu_count()), "cases": timing,
                "statistics": stats}, open(os.path.join(out, "timing.json"), "w"), indent=1)
@@ -269,6 +282,11 @@ def main():
                             "--title", "Mixing extent change against R (as fig. 20): >0 more mixed",
                             "--xlabel", "R1, R2 (static, eq. 6.4-6.5)", "--ylabel", "change % (eq. 6.12)",
                             "R1=%s:R1:change_percent" % cv, "R2=%s:R2:change_percent" % cv], check=True)
+        if cell_curves:
+            subprocess.run([fig, "xy", os.path.join(out, "cell_size.png"), "--hline", "0", "--title",
+                            "Change % (eq. 6.12) against the cell size of eq. 6.11 (runs: 3 large diameters)",
+                            "--xlabel", "cell size [large diameters]", "--ylabel", "change %"]
+                           + ["%s=%s:cell_diameters:change_percent" % cv for cv in cell_curves], check=True)
         tiles = []
         shown = set()
         for dry, wet, *_ in PAIRS:
@@ -289,7 +307,7 @@ def main():
     # A smoke test must be able to fail: every pair in the table, every figure written.
     missing = [p for p, *_ in PAIRS if not any(r["pair"].startswith(p + " ") for r in rows)]
     if os.access(fig, os.X_OK):
-        missing += [f for f in ("is_vs_revolutions.png", "change_vs_R.png", "end_states.png")
+        missing += [f for f in ("is_vs_revolutions.png", "change_vs_R.png", "end_states.png", "cell_size.png")
                     if not os.path.exists(os.path.join(out, f))]
     if failed or (not a.only and missing):
         print("tumbler_study: FAILED runs: %d, missing: %s" % (len(failed), ", ".join(missing) or "-"), file=sys.stderr)

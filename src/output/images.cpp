@@ -263,9 +263,11 @@ void plotSeries(const std::string& path, const std::string& title, const std::st
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) marker(static_cast<int>(k), px(s.x[i]), py(s.y[i]));
   }
 
-  // Legend in the top-right corner of the frame.
-  if (!series.empty()) {
-    const double row = 20, box_w = 190, box_h = row * series.size() + 10;
+  // Legend in the top-right corner of the frame; a series without a name (a reference line) has none.
+  std::size_t named = 0;
+  for (const auto& s : series) named += s.name.empty() ? 0 : 1;
+  if (named > 0) {
+    const double row = 20, box_w = 190, box_h = row * named + 10;
     const double bx = right - box_w - 10, by = top + 10;
     cairo_rectangle(cr, bx, by, box_w, box_h);
     cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
@@ -273,8 +275,9 @@ void plotSeries(const std::string& path, const std::string& title, const std::st
     cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
     cairo_set_line_width(cr, 1.0);
     cairo_stroke(cr);
-    for (std::size_t k = 0; k < series.size(); ++k) {
-      const double Y = by + 15 + row * k;
+    for (std::size_t k = 0, line = 0; k < series.size(); ++k) {
+      if (series[k].name.empty()) continue;
+      const double Y = by + 15 + row * double(line++);
       setColour(cr, colours[k % 8]);
       if (opt.lines) { cairo_set_line_width(cr, 2.0); cairo_move_to(cr, bx + 8, Y), cairo_line_to(cr, bx + 38, Y), cairo_stroke(cr); }
       if (opt.markers) marker(static_cast<int>(k), bx + 23, Y);
