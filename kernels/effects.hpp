@@ -65,10 +65,26 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlotEffects(const P& pt, const Domain& dom,
                                                  const IV& first, const IV& second, const FV& of, const FV& oti,
                                                  const FV& otj, index_t s) {
   const index_t i = first(s), j = second(s);
-  real ai, aj;
-  const ContactState c = pairState(pt, dom, i, j, dt, ai, aj);
   const int si = pt.species(i), sj = pt.species(j);
   const real ri = pt.radius(i), rj = pt.radius(j);
+  const double xi[3] = {pt.x(i, 0), pt.x(i, 1), pt.x(i, 2)};
+  const double xj[3] = {pt.x(j, 0), pt.x(j, 1), pt.x(j, 2)};
+  const Vec3 d = dom.separation(xi, xj);
+  // A slot out of contact and beyond every named effect's range (with a margin for rounding) gets
+  // nothing from them, and their history is the default one (a bridge has ruptured): the cohesion
+  // contract (include/dem/law_contract.hpp, tested in tests/test_model_space.cpp). Its state is
+  // then not built (most listed slots of a wet bed: the list's skin is wider than the bridges).
+  const real overlap = ri + rj - norm(d);
+  const bool touching = overlap > real(0);
+  const bool in_range =
+      cohesive && (touching || !(-overlap > fx.cohesion.range(PairInfo{si, sj, ri, rj}) * real(1.000001)));
+  if (!in_range && !(rolling && touching)) {
+    if (cohesive && fx.cohesion.keepsHistory()) fx.coh_pairs.store(s, typename CohesionSet::History{});
+    if (rolling && fx.rolling.keepsHistory()) fx.roll_pairs.store(s, typename RollingSet::History{});
+    return;
+  }
+  real ai, aj;
+  const ContactState c = contactFromSeparation(pt, d, i, j, dt, ai, aj);
   if (rolling && c.overlap > real(0)) {  // rolling resistance needs contact (Fn > 0)
     const real Fn = -dot(load3(of, s), c.n);
     const bool keep = fx.rolling.keepsHistory();
@@ -84,7 +100,10 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlotEffects(const P& pt, const Domain& dom,
   } else if (rolling && fx.rolling.keepsHistory()) {
     fx.roll_pairs.store(s, typename RollingSet::History{});  // contact lost: the spring is released
   }
-  if (!cohesive) return;
+  if (!in_range) {
+    if (cohesive && fx.cohesion.keepsHistory()) fx.coh_pairs.store(s, typename CohesionSet::History{});
+    return;
+  }
   const bool keep = fx.cohesion.keepsHistory();
   typename CohesionSet::History hs{};
   if (keep) hs = fx.coh_pairs.load(s);

@@ -225,6 +225,9 @@ void gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
         const real r = pt.radius(i), m = pt.mass(i);
         const Vec3 v = load3(pt.v, i), w = load3(pt.w, i);
         const int si = pt.species(i);
+        // Every wall has the wall material: whether a named effect acts at a wall is per particle.
+        [[maybe_unused]] const bool wall_cohesive =
+            kEffects && cohesive && eff.cohesion.range(PairInfo{si, mt.wall(), r, real(0)}) > real(0);
         for (int k = 0; k < nw; ++k) {
           const WallContact wc = walls.contact(k, xi, r);
           real a;
@@ -246,7 +249,7 @@ void gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
               T += M;
               Mwz = -M.z;
             }
-            if (cohesive) {
+            if (wall_cohesive) {  // else no named effect acts at the walls (range 0: the law contract)
               const ContactForce g = eff.wallCohesion(i, k, pair, c);
               F += g.Ft - g.Fn * c.n;
               T += a * cross(c.n, g.Ft);

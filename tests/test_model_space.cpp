@@ -6,6 +6,7 @@
 #include <Kokkos_Core.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -207,6 +208,58 @@ TEST(ModelSpace, EffectsAddUpInEverySubsetAtAPairAndAtAWall) {
           << "subset " << joined(subset(mask)) << ", component " << q;
     }
   }
+  fs::remove_all(dir);
+}
+
+// The contract the kernels' early exits rely on (include/dem/law_contract.hpp): out of contact
+// beyond its range an effect gives nothing and leaves its default history, whatever the history
+// was; with range 0 at a wall it gives nothing there even in contact. Every effect, every pair of
+// the test scene's species and the wall, a bridge-like history filled with ones.
+TEST(ModelSpace, BeyondItsRangeEveryEffectGivesNothingAndForgetsItsHistory) {
+  const std::string dir = tmp("range");
+  const unsigned all = (1u << cohesiveEffects().size()) - 1;
+  const Scene sc = parseScene(sceneText(writeData(dir), "thornton", "mindlin", subset(all), 1), "range.toml");
+  CohesionSet::Parts parts = buildCohesion(sc).parts;  // every effect with the scene's parameters
+  const int n_species = int(sc.species.size());
+  int checked = 0;
+  applyToEffects(parts, [&](const auto& law) {
+    using H = typename std::decay_t<decltype(law)>::History;
+    int acting = 0;
+    for (int si = 0; si < n_species; ++si)
+      for (int sj = si; sj <= n_species; ++sj) {
+        const bool wall = sj == n_species;
+        const real Rj = wall ? real(0) : real(kR);
+        const real range = law.range(si, sj, real(kR), Rj);
+        ContactState c;
+        c.n = {real(1), real(0), real(0)};
+        c.overlap_rate = real(-0.01);
+        c.vt = {real(0), real(0.01), real(0)};
+        c.R_star = wall ? real(kR) : real(0.5 * kR);
+        c.m_star = real(1e-5);
+        c.dt = real(1e-6);
+        std::vector<real> gaps{real(-1e-7), real(1e-9), real(1e-4)};  // range 0: never, not even in contact
+        if (range > real(0)) {
+          ++acting;
+          gaps = {range * real(1.000002), range * real(1.5), real(3) * range + real(1e-6)};
+        }
+        for (const real S : gaps) {
+          c.overlap = -S;
+          H h{};
+          std::memset(static_cast<void*>(&h), 0x3f, sizeof(H));  // a history in use (a formed bridge)
+          const ContactForce f = law.force(si, sj, real(kR), Rj, c, h);
+          EXPECT_EQ(f.Fn, real(0)) << law.name << " (" << si << ", " << sj << ") at S = " << S << ", range " << range;
+          EXPECT_EQ(norm(f.Ft), real(0)) << law.name << " (" << si << ", " << sj << ") at S = " << S;
+          if constexpr (!std::is_empty_v<H>) {
+            const H d{};
+            EXPECT_EQ(0, std::memcmp(static_cast<const void*>(&h), static_cast<const void*>(&d), sizeof(H)))
+                << law.name << " (" << si << ", " << sj << ") keeps its history at S = " << S;
+          }
+        }
+      }
+    EXPECT_GT(acting, 0) << law.name << " has no range at any pair of the scene: the test would prove nothing";
+    ++checked;
+  });
+  EXPECT_EQ(checked, int(cohesiveEffects().size()));
   fs::remove_all(dir);
 }
 

@@ -26,6 +26,10 @@
 //     ContactForce force(int si, int sj, real Ri, real Rj, const ContactState&, History&) const
 //     real range(int si, int sj, real Ri, real Rj) const    (largest gap at which it acts; 0: none)
 //   (Rj = 0 and sj = n_species: a wall) and optionally `excludes_normal` / `excludes_why`.
+//   Out of contact at a gap beyond range() of a pair, force() gives zero and leaves History{}
+//   (whatever the history was: a bridge ruptures), and with range() = 0 at a wall it never acts
+//   there: the pair pass skips such slots and the gather such walls without calling the law
+//   (kernels/effects.hpp). Not checkable at compile time; tests/test_model_space.cpp checks it.
 #pragma once
 #include <type_traits>
 #include <utility>

@@ -27,7 +27,7 @@ namespace dem {
 
 /// Monotone cubic Hermite lookup on a table of n values f and node slopes d (per unit index),
 /// at the fractional index u in [0, n-1] (clamped).
-KOKKOS_INLINE_FUNCTION real hermiteLookup(const real* f, const real* d, int n, real u) {
+KOKKOS_FORCEINLINE_FUNCTION real hermiteLookup(const real* f, const real* d, int n, real u) {
   if (n < 2) return n == 1 ? f[0] : real(0);
   u = math::clamp(u, real(0), real(n - 1));
   int k = static_cast<int>(math::floor(u));
@@ -67,7 +67,7 @@ struct CapillaryBridge {
   }
 
   /// Bridge force magnitude F (attractive > 0) at gap S for the pair row r and length unit ell.
-  KOKKOS_INLINE_FUNCTION real bridgeForce(int r, real ell, real S) const {
+  KOKKOS_FORCEINLINE_FUNCTION real bridgeForce(int r, real ell, real S) const {
     const real sc = table(r, 0);
     const real sigma = math::clamp(S / (sc * ell), real(0), real(1));
     const real t = real(1) - math::sqrt(real(1) - sigma);
@@ -76,8 +76,8 @@ struct CapillaryBridge {
     return ell * hermiteLookup(f, f + n_nodes, n_nodes, q * real(n_nodes - 1));
   }
 
-  KOKKOS_INLINE_FUNCTION ContactForce force(int si, int sj, real /*Ri*/, real /*Rj*/,
-                                            const ContactState& c, History& h) const {
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce force(int si, int sj, real /*Ri*/, real /*Rj*/,
+                                                 const ContactState& c, History& h) const {
     const int r = row(si, sj);
     const real ell = c.R_star;
     const real sc = table(r, 0);

@@ -38,8 +38,8 @@ struct Coulomb {
   /// Untruncated Coulomb force at centre distance d [N] (> 0 repulsive).
   KOKKOS_INLINE_FUNCTION static real bare(real kqq, real d) { return kqq / (d * d); }
 
-  KOKKOS_INLINE_FUNCTION ContactForce force(int si, int sj, real Ri, real Rj, const ContactState& c,
-                                            History&) const {
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce force(int si, int sj, real Ri, real Rj, const ContactState& c,
+                                                 History&) const {
     if (sj >= n_species || si >= n_species) return {real(0), zero3()};
     const real kqq = qq_k[si][sj];
     const real d = math::max(Ri + Rj - c.overlap, d_floor * (Ri + Rj));

@@ -57,8 +57,8 @@ struct Lubrication {
          math::max(real(8) / real(15) * math::log(R / Se) + real(0.9588), real(0));
   }
 
-  KOKKOS_INLINE_FUNCTION ContactForce force(int si, int sj, real /*Ri*/, real /*Rj*/,
-                                            const ContactState& c, History&) const {
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce force(int si, int sj, real /*Ri*/, real /*Rj*/,
+                                                 const ContactState& c, History&) const {
     const real R = c.R_star;
     const real S = -c.overlap;
     if (!wetPair(si, sj) || !(R > real(0)) || !(mu > real(0)) || !(S < s_max_rel * R) ||

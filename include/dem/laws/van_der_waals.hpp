@@ -61,8 +61,8 @@ struct VanDerWaals {
 
   KOKKOS_INLINE_FUNCTION real range(int, int, real, real) const { return S_max; }
 
-  KOKKOS_INLINE_FUNCTION ContactForce force(int si, int sj, real Ri, real Rj, const ContactState& c,
-                                            History&) const {
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce force(int si, int sj, real Ri, real Rj, const ContactState& c,
+                                                 History&) const {
     const real A = hamaker[si][sj];
     const real S = -c.overlap;
     if (!(A > real(0)) || !(S < S_max) || !(Ri > real(0))) return {real(0), zero3()};
