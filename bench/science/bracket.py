@@ -7,7 +7,8 @@ wet) are then ordered at the asymptote, without reaching it, when their brackets
 
 Each bound is the mean over the last eighth of the sheared time (4 blocks, ± the standard error of the
 block means), with the drift over the last half (tumbler_study.window_stats) to show which way it
-still moves. A bound is only a bound if it moves towards the other one (or not at all): a layered
+still moves; from the two drift rates, the further shearing that would close the bracket if neither
+slowed down (a lower bound: approaches to an asymptote slow down). A bound is only a bound if it moves towards the other one (or not at all): a layered
 start whose IS still rises, or a mixed start whose IS falls, is flagged.
 """
 import math
@@ -37,8 +38,17 @@ def bracket(layered, mixed):
         notes.append("the mixed start's IS still falls")
     if gap < -2 * gap_se:
         notes.append("the mixed start is the more segregated: the starts do not bracket one state")
+    # How fast each bound moves (the last half's drift per second of shearing) and how much more shearing
+    # would close the bracket at those rates (a lower bound on the time if the approach slows down).
+    def rate(side):
+        h = side["half"]
+        return h["drift"] / (h["window"][1] - h["window"][0]) if h and h["window"][1] > h["window"][0] else math.nan
+    r_up, r_lo = rate(layered), rate(mixed)
+    closing = r_lo - r_up
     return {"lower": lo["mean"], "lower_sem": lo["sem"], "upper": up["mean"], "upper_sem": up["sem"],
-            "width": gap, "width_sem": gap_se, "closed": abs(gap) <= 2 * gap_se, "notes": notes}
+            "width": gap, "width_sem": gap_se, "closed": abs(gap) <= 2 * gap_se, "notes": notes,
+            "rate_lower_per_s": r_lo, "rate_upper_per_s": r_up,
+            "seconds_to_close": gap / closing if closing > 0 else math.inf}
 
 
 def order(a, b):

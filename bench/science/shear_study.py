@@ -104,7 +104,7 @@ PAIRS = [
 # (condition, layered start, mixed start): the two runs bracket the condition's asymptotic IS.
 BRACKETS = [("dry, 0.18 rps", "7.6a", "7.6a-mixed"), ("wet, 0.18 rps", "7.6c", "7.6c-mixed"),
             ("wet, 0.02 rps", "7.6e", "7.6e-mixed")]
-FIGURES = ("is_vs_time.png", "change_vs_R.png", "end_states.png", "profiles.png")
+FIGURES = ("is_vs_time.png", "change_vs_R.png", "end_states.png", "profiles.png", "bracket.png")
 
 
 def case_sets(case, quick):
@@ -297,8 +297,9 @@ def main():
         t = cols.get("sheared_time", [])
         with open(os.path.join(out, "is_%s.csv" % c), "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["sheared_time_s", "is_li", "small_height_ratio"])
-            w.writerows(zip(t, cols.get("is_li", []), cols.get("small_height_ratio", [])))
+            w.writerow(["sheared_time_s", "lid_travel_m", "is_li", "small_height_ratio"])
+            u = summ.get("lid", {}).get("speed_m_s", NAN)
+            w.writerows(zip(t, [u * x for x in t], cols.get("is_li", []), cols.get("small_height_ratio", [])))
         st = {k: stat(cols, k) for k in ("is_li", "small_height_ratio", "shear_rate_1_s", "lid_height_m",
                                           "lid_normal_stress_Pa", "lid_shear_stress_Pa", "floor_normal_stress_Pa",
                                           "floor_shear_stress_Pa", "side_shear_stress_Pa")}
@@ -417,12 +418,13 @@ def main():
     with open(os.path.join(out, "bracket.csv"), "w", newline="") as f:
         wr = csv.writer(f)
         wr.writerow(["condition", "layered", "mixed", "lower", "lower_sem", "upper", "upper_sem", "width",
-                     "width_sem", "closed", "notes"])
+                     "width_sem", "closed", "rate_lower_per_s", "rate_upper_per_s", "seconds_to_close", "notes"])
         for cond, lay, mix in BRACKETS:
             b = brackets[cond]
             if b:
                 wr.writerow([cond, lay, mix, b["lower"], b["lower_sem"], b["upper"], b["upper_sem"], b["width"],
-                             b["width_sem"], b["closed"], "; ".join(b["notes"])])
+                             b["width_sem"], b["closed"], b["rate_lower_per_s"], b["rate_upper_per_s"],
+                             b["seconds_to_close"], "; ".join(b["notes"])])
     orders = {(x, y): bracket.order(brackets[x], brackets[y])
               for x, y in (("wet, 0.18 rps", "wet, 0.02 rps"), ("wet, 0.18 rps", "dry, 0.18 rps"))}
 
@@ -479,16 +481,20 @@ def main():
                 % (is_of("7.6c"), is_of("7.6e"), wet_v, is_of("7.6a"), is_of("7.6a-slow"), dry_v))
         f.write("\n**The asymptote bracketed** (IS over the last eighth of the sheared time ± standard error: the mixed "
                 "start's is a lower bound, the layered start's an upper bound of the asymptotic IS while each moves "
-                "towards the other):\n\n| condition | mixed start (lower) | layered start (upper) | width | notes |\n"
-                "|---|---|---|---|---|\n")
+                "towards the other); rates = each bound's drift over the last half per second of shearing; closing = the "
+                "further shearing that would close the bracket at those rates (a lower bound):\n\n"
+                "| condition | mixed start (lower) | layered start (upper) | width | rate lower / upper 1/s | "
+                "closing s (lid travel m) | notes |\n|---|---|---|---|---|---|---|\n")
         for cond, lay, mix in BRACKETS:
             b = brackets[cond]
             if not b:
-                f.write("| %s | %s | %s | not run | |\n" % (cond, mix, lay))
+                f.write("| %s | %s | %s | not run | | | |\n" % (cond, mix, lay))
                 continue
-            f.write("| %s | %s %s ± %s | %s %s ± %s | %s ± %s%s | %s |\n" % (
+            speed = info[lay]["summary"].get("lid", {}).get("speed_m_s", NAN)
+            f.write("| %s | %s %s ± %s | %s %s ± %s | %s ± %s%s | %+.4f / %+.4f | %.0f (%.1f) | %s |\n" % (
                 cond, mix, fmt(b["lower"]), fmt(b["lower_sem"]), lay, fmt(b["upper"]), fmt(b["upper_sem"]),
-                fmt(b["width"]), fmt(b["width_sem"]), " (closed)" if b["closed"] else "", "; ".join(b["notes"])))
+                fmt(b["width"]), fmt(b["width_sem"]), " (closed)" if b["closed"] else "", b["rate_lower_per_s"],
+                b["rate_upper_per_s"], b["seconds_to_close"], b["seconds_to_close"] * speed, "; ".join(b["notes"])))
         for (x, y), (rel, sep) in orders.items():
             f.write("\nAt the asymptote, %s against %s: %s.\n" % (x, y, {
                 ">": "the first is the more segregated (brackets apart by %.3f ± %.3f)" % sep if sep else "",
@@ -512,6 +518,13 @@ def main():
         subprocess.run([fig, "xy", os.path.join(out, "is_vs_time.png"), "--title",
                         "Intensity of segregation (eq. 6.11) against sheared time (as fig. 28)", "--xlabel",
                         "sheared time [s]", "--ylabel", "IS"] + series, check=True)
+        series = ["%s%s=%s:lid_travel_m:is_li" % (c, "" if c == mix else " (layered)", os.path.join(out, "is_%s.csv" % c))
+                  for _, lay, mix in BRACKETS for c in (lay, mix) if c in info]
+        if series:
+            subprocess.run([fig, "xy", os.path.join(out, "bracket.png"), "--title",
+                            "IS (eq. 6.11), layered and mixed starts, against the lid's travel", "--xlabel",
+                            "lid travel [m] (0.61 m = one ring revolution at the mean radius)", "--ylabel", "IS"]
+                           + series, check=True)
         cv = os.path.join(out, "change_vs_R.csv")
         with open(cv, "w", newline="") as f:
             wr = csv.writer(f)
