@@ -20,8 +20,11 @@
 #include <string>
 
 #include "checkpoint.hpp"
+#include "io/lammps_data.hpp"
 #include "model/model_space.hpp"
 #include "output/snapshot_writer.hpp"
+
+namespace t_cli {  // one namespace per file: the tests compile in unity batches
 
 namespace fs = std::filesystem;
 
@@ -279,9 +282,6 @@ TEST(Cli, SigkilledRunLeavesEveryListedSnapshotReadable) {
 }  // namespace
 
 // --- LAMMPS data files: kind = "box", tumbler from a data file, final.data ---
-#include "io/lammps_data.hpp"
-
-namespace t_cli {  // one namespace per file: the tests compile in unity batches
 
 namespace {
 
