@@ -3,6 +3,7 @@
 // with exit code 2 (bad input) or 1 (run failure).
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
@@ -98,7 +99,8 @@ int main(int argc, char** argv) {
   std::string resume;
   run->add_option("scene", scene_path, "scene TOML file")->check(CLI::ExistingFile);
   run->add_option("--resume", resume, "continue from a checkpoint (the scene comes from it)")->check(CLI::ExistingFile);
-  run->add_option("--set", sets, "override a scene key: dotted.key=value (repeatable)");
+  run->add_option("--set", sets, "override a scene key: dotted.key=value (repeatable; with --resume only the "
+                                 "run's length: run.duration, box.steps, tumbler.revolutions, ...)");
   run->add_option("--out", out_dir, "output directory (default: runs/<scene name>)");
   run->add_flag("--force", force, "write into an existing output directory");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
@@ -152,10 +154,22 @@ int main(int argc, char** argv) {
   dem::Scene scene;
   try {
     if (!resume.empty()) {
-      if (!scene_path.empty() || !sets.empty())
-        throw dem::SceneError("--resume " + resume + ": the scene comes from the checkpoint; drop SCENE and --set");
+      if (!scene_path.empty())
+        throw dem::SceneError("--resume " + resume + ": the scene comes from the checkpoint; drop SCENE");
+      // Only the run's length may change on a resume (a finished run continued further); every
+      // other key would make the restart another run than the checkpoint's.
+      static const char* const kLengthKeys[] = {"run.duration", "box.steps", "tumbler.revolutions",
+                                                "tumbler.max_revolutions", "shear_cell.max_duration"};
+      for (const std::string& s : sets) {
+        const std::string key = s.substr(0, s.find('='));
+        if (std::find(std::begin(kLengthKeys), std::end(kLengthKeys), key) == std::end(kLengthKeys))
+          throw dem::SceneError("--resume " + resume + ": --set " + s +
+                                ": on a resume only the run's length may change (run.duration, box.steps, "
+                                "tumbler.revolutions, tumbler.max_revolutions, shear_cell.max_duration); the rest "
+                                "comes from the checkpoint");
+      }
       const dem::Checkpoint c = dem::readCheckpoint(resume);
-      scene = dem::parseScene(c.scene_text, resume);
+      scene = dem::parseScene(c.scene_text, resume, sets);
       if (out_dir.empty()) out_dir = resume.substr(0, resume.find_last_of('/')) + "_resumed";
     } else {
       if (scene_path.empty()) throw dem::SceneError("dem run: give a SCENE.toml (or --resume CHECKPOINT)");

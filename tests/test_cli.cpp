@@ -448,6 +448,19 @@ TEST(CliData, WallClockCheckpointCadenceWritesResumableCheckpoints) {
   const auto x = dem::readSnapshot(straight + "/particles.h5", dem::readSnapshotCount(straight + "/particles.h5") - 1);
   const auto y = dem::readSnapshot(resumed + "/particles.h5", dem::readSnapshotCount(resumed + "/particles.h5") - 1);
   expectBitwiseEqual(x, y, "straight vs wall-cadence checkpoint + resume");
+  // A finished run continued further: resuming its final checkpoint with a longer box.steps gives
+  // bit for bit the run that was that long from the start; other keys are refused on a resume.
+  const std::string longer = tmpDir("ckw_longer"), extended = tmpDir("ckw_extended");
+  ASSERT_EQ(runDem("run " + scene + " --set box.steps=60" + common + longer).rc, 0);
+  const Result ext = runDem("run --resume " + timed + "/checkpoint.h5 --set box.steps=60 --quiet --out " + extended);
+  ASSERT_EQ(ext.rc, 0) << ext.output;
+  expectBitwiseEqual(dem::readSnapshot(longer + "/particles.h5", dem::readSnapshotCount(longer + "/particles.h5") - 1),
+                     dem::readSnapshot(extended + "/particles.h5", dem::readSnapshotCount(extended + "/particles.h5") - 1),
+                     "60 steps straight vs 40 + a resume extended to 60");
+  const Result not_length = runDem("run --resume " + timed + "/checkpoint.h5 --set run.skin=0.2 --quiet --out " +
+                                   tmpDir("ckw_refused"));
+  EXPECT_EQ(not_length.rc, 2);
+  EXPECT_NE(not_length.output.find("only the run's length may change"), std::string::npos) << not_length.output;
   // A negative cadence is refused like every other bad value (exit code 2, naming the key).
   const Result bad = runDem("run " + scene + " --quiet --set run.checkpoint_wall_interval=-1 --out " + tmpDir("ckw_bad"));
   EXPECT_EQ(bad.rc, 2);
