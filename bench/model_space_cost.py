@@ -37,8 +37,9 @@ TABLES = {
 }
 
 
-def scene_text(base, effects, rolling, data, revolutions, depth):
-    """The wet tumbler with only the named effects' tables, extra material keys for the others."""
+def scene_text(base, effects, rolling, data, revolutions, depth, conserved=False):
+    """The wet tumbler with only the named effects' tables, extra material keys for the others
+    (conserved: the capillary bridges with capillary.liquid = "conserved", docs/liquid.md)."""
     out, skip, table, name = [], False, "", ""
     for line in base.splitlines():
         s = line.strip()
@@ -57,6 +58,8 @@ def scene_text(base, effects, rolling, data, revolutions, depth):
                 line += "\ncharge = %s" % ("1e-12" if name == "large" else "-1e-12")
         out.append(line)
     text = "\n".join(out) + "\n" + "".join(TABLES[e] for e in effects)
+    if conserved:
+        text = text.replace("[capillary]\n", "[capillary]\nliquid = \"conserved\"\n")
     text = text.replace("revolutions = 1.0", "revolutions = %g" % revolutions)
     text = text.replace("depth = 9.6e-3", "depth = %g" % depth)
     if data:
@@ -102,22 +105,24 @@ def main():
         run(o.dem, settle_scene, settle_dir)
 
     # 2. the configurations
-    configs = [("dry", [], "none", o.dem)]
+    configs = [("dry", [], "none", o.dem, False)]
     if o.dry_dem:
-        configs.append(("dry (dry-only build)", [], "none", o.dry_dem))
+        configs.append(("dry (dry-only build)", [], "none", o.dry_dem, False))
     for k in range(1, len(EFFECTS) + 1):
         for sub in itertools.combinations(EFFECTS, k):
-            configs.append(("+".join(sub), list(sub), "none", o.dem))
+            configs.append(("+".join(sub), list(sub), "none", o.dem, False))
     for roll in ("constant_torque", "epsd"):
-        configs.append(("rolling=" + roll, [], roll, o.dem))
+        configs.append(("rolling=" + roll, [], roll, o.dem, False))
+    configs.append(("capillary (conserved liquid)", ["capillary"], "none", o.dem, True))
+    configs.append(("capillary+lubrication (conserved liquid)", ["capillary", "lubrication"], "none", o.dem, True))
     ns = {c[0]: [] for c in configs}
     meta = {}
     for rep in range(o.reps):
-        for name, eff, roll, dem in configs:
+        for name, eff, roll, dem, conserved in configs:
             tag = name.replace("+", "_").replace("=", "_").replace(" ", "_").replace("(", "").replace(")", "")
             path = os.path.join(o.runs, tag + ".toml")
             with open(path, "w") as f:
-                f.write(scene_text(base, eff, roll, data, o.revolutions, o.depth))
+                f.write(scene_text(base, eff, roll, data, o.revolutions, o.depth, conserved))
             j = run(dem, path, os.path.join(o.runs, tag))
             ns[name].append(j["timing"]["ns_per_particle_step"])
             meta[name] = (j["particles"], j["model"])
@@ -126,9 +131,9 @@ def main():
     med = {k: statistics.median(v) for k, v in ns.items()}
     dry = med["dry"]
     rows = []
-    for name, eff, roll, _ in configs:
+    for name, eff, roll, _, conserved in configs:
         cost = med[name] - dry
-        parts = sum(med[e] - dry for e in eff) if len(eff) > 1 else None
+        parts = sum(med[e] - dry for e in eff) if len(eff) > 1 and not conserved else None
         rows.append({"configuration": name, "model": meta[name][1], "particles": meta[name][0],
                      "ns_per_particle_step": round(med[name], 2), "runs": " ".join("%.1f" % x for x in ns[name]),
                      "cost_over_dry_ns": round(cost, 2),

@@ -78,8 +78,10 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlotEffects(const P& pt, const Domain& dom,
   const bool touching = overlap > real(0);
   const bool in_range =
       cohesive && (touching || !(-overlap > fx.cohesion.range(PairInfo{si, sj, ri, rj}) * real(1.000001)));
+  const bool liquid = fx.cohesion.conservesLiquid();
   if (!in_range && !(rolling && touching)) {
-    if (cohesive && fx.cohesion.keepsHistory()) fx.coh_pairs.store(s, typename CohesionSet::History{});
+    if (cohesive && fx.cohesion.keepsHistory())
+      fx.coh_pairs.store(s, liquid ? fx.cohesion.released(fx.coh_pairs.load(s)) : typename CohesionSet::History{});
     if (rolling && fx.rolling.keepsHistory()) fx.roll_pairs.store(s, typename RollingSet::History{});
     return;
   }
@@ -101,7 +103,8 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlotEffects(const P& pt, const Domain& dom,
     fx.roll_pairs.store(s, typename RollingSet::History{});  // contact lost: the spring is released
   }
   if (!in_range) {
-    if (cohesive && fx.cohesion.keepsHistory()) fx.coh_pairs.store(s, typename CohesionSet::History{});
+    if (cohesive && fx.cohesion.keepsHistory())
+      fx.coh_pairs.store(s, liquid ? fx.cohesion.released(fx.coh_pairs.load(s)) : typename CohesionSet::History{});
     return;
   }
   const bool keep = fx.cohesion.keepsHistory();

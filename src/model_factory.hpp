@@ -94,6 +94,10 @@ inline CapillaryBridge buildLaw(const Scene& s, LawTag<CapillaryBridge>) {
   p.wall_wet = s.wall.wet;
   p.wall_theta = s.wall.contact_angle_deg * M_PI / 180.0;
   p.n_nodes = s.cohesion.table_points;
+  if (s.cohesion.liquid_conserved) {
+    p.volume_levels = s.cohesion.volume_levels;
+    p.min_bridge_fraction = s.cohesion.min_bridge_fraction;
+  }
   return cohesion::buildCapillaryBridge(p);
 }
 inline Lubrication buildLaw(const Scene& s, LawTag<Lubrication>) {

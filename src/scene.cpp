@@ -226,6 +226,20 @@ void validateCohesion(Scene& s, const toml::table& root, const Reader& top) {
                                         "(bridge volume / volume of the larger particle)",
                                         c.bridge_volume_fraction);
       c.table_points = static_cast<int>(r.integer("table_points", 8, 4096, c.table_points));
+      c.liquid_conserved = r.choice("liquid", {"fixed", "conserved"}, 0) == 1;
+      if (c.liquid_conserved) {
+        c.film_volume_fraction = r.real("film_volume_fraction", interval(0, false, 0.5, false),
+                                        "(initial film volume / particle volume, wet species)",
+                                        c.film_volume_fraction);
+        c.volume_levels = static_cast<int>(r.integer("volume_levels", 2, 256, c.volume_levels));
+        c.min_bridge_fraction = r.real("min_bridge_fraction", interval(0, true, 1, true),
+                                       "(smallest bridge volume / the bridge_volume_fraction volume)",
+                                       c.min_bridge_fraction);
+      } else {
+        for (const char* k : {"film_volume_fraction", "volume_levels", "min_bridge_fraction"})
+          if (r.has(k))
+            r.reject(k, "belongs to conserved liquid; set capillary.liquid = \"conserved\" or remove it");
+      }
     }
   }
   {

@@ -73,6 +73,10 @@ struct CohesionSpec {
   double surface_tension = 0;            ///< gamma [N/m] (required when capillary)
   double bridge_volume_fraction = 1e-3;  ///< bridge volume / volume of the larger particle
   int table_points = 64;                 ///< F(S) table resolution per species pair
+  bool liquid_conserved = false;         ///< liquid = "conserved": bridges take and return film liquid
+  double film_volume_fraction = 3e-3;    ///< conserved: initial film / particle volume (wet species)
+  int volume_levels = 24;                ///< conserved: tables at this many bridge volumes
+  double min_bridge_fraction = 0.01;     ///< conserved: smallest bridge / bridge_volume_fraction volume
   // [lubrication]
   double viscosity = 0;        ///< liquid dynamic viscosity [Pa s] (required when lubrication)
   double lub_min_gap = 1e-3;   ///< regularisation: minimum gap / R* [-]

@@ -293,6 +293,13 @@ SceneSetup setupScene(const Scene& s) {
   out.params.reorder_every = s.run.reorder_every;
   out.params.gravity = {real(s.run.gravity[0]), real(s.run.gravity[1]), real(s.run.gravity[2])};
   if (shear) finishShearCell(s, out);
+  if (s.cohesion.capillary && s.cohesion.liquid_conserved) {  // each wet particle's initial film
+    InitialState& in = out.init;
+    in.liquid.assign(in.radius.size(), 0.0);
+    for (size_t i = 0; i < in.radius.size(); ++i)
+      if (es.species.at(size_t(in.species[i])).wet)
+        in.liquid[i] = s.cohesion.film_volume_fraction * 4.0 / 3.0 * M_PI * std::pow(in.radius[i], 3);
+  }
   return out;
 }
 

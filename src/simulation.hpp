@@ -17,6 +17,7 @@
 #include "dem/cohesion_set.hpp"
 #include "dem/rolling_set.hpp"
 #include "effect_history.hpp"
+#include "liquid_films.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
 #include "dem/history_store.hpp"
@@ -40,6 +41,7 @@ struct InitialState {
   std::vector<double> x, v, w;  ///< xyz interleaved, n*3
   std::vector<double> radius, density;
   std::vector<int> species;
+  std::vector<double> liquid;  ///< conserved liquid: film volume per particle [m^3] (empty otherwise)
 };
 
 /// A runtime guard fired: the message names the step, the particle or pair, the quantity and
@@ -176,6 +178,7 @@ class Simulation {
                                  Model::has_history ? walls_.count() : 0);
     coh_h_.init(coh_.keepsHistory(), n, walls_.count());
     roll_h_.init(roll_.keepsHistory(), n, walls_.count());
+    liquid_.init(coh_, init.liquid, n);
     has_bodies_ = prm_.bodies.any();
     if (has_bodies_) allocateWallLoads();
     rebuild(/*force_reorder=*/true);
@@ -307,6 +310,7 @@ class Simulation {
     }
     coh_h_.save(c, cl_.n_slots);
     roll_h_.save(c, cl_.n_slots);
+    liquid_.save(c);
     if (has_bodies_) c.f64["bodies/lid"] = packBodies();
     const auto* wb = reinterpret_cast<const std::uint8_t*>(&walls_);
     c.bytes["walls"].assign(wb, wb + sizeof(WallSet));
@@ -382,6 +386,7 @@ class Simulation {
     }
     coh_h_.restore(c, cl_.n_slots, n, walls_.count());
     roll_h_.restore(c, cl_.n_slots, n, walls_.count());
+    liquid_.restore(c, n);
     const auto& wb = need(c.bytes, "walls");
     if (wb.size() != sizeof(WallSet)) throw std::runtime_error("checkpoint walls do not match this build");
     std::memcpy(static_cast<void*>(&walls_), wb.data(), sizeof(WallSet));
@@ -411,6 +416,9 @@ class Simulation {
   const CohesionSet& cohesion() const { return coh_; }
   /// The rolling resistance this run evaluates (kind None: none).
   const RollingSet& rolling() const { return roll_; }
+  /// Conserved liquid: the films (off: empty) and where the liquid is (film, bridges).
+  const LiquidFilms<Exec>& liquid() const { return liquid_; }
+  LiquidTotals liquidTotals() const { return liquid_.totals(cl_, coh_h_); }
   /// "thornton+mindlin+capillary+lubrication": the laws, the named effects in registry order, then
   /// the rolling law ("+rolling=epsd") when there is one.
   std::string modelName() const {
@@ -522,6 +530,7 @@ class Simulation {
     pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_, fx);
     gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt), wall_hist_,
                        wall_load_, record_walls, fx);
+    liquid_.exchange(p_, cl_, coh_h_);
   }
 
   /// Host copy of row i of a View (one particle or slot), for messages.
@@ -597,6 +606,7 @@ class Simulation {
       remapWallHistory<Exec>(wall_hist_, reo_.perm, p_.n, wall_scratch_);
       coh_h_.reordered(reo_.perm, p_.n);
       roll_h_.reordered(reo_.perm, p_.n);
+      liquid_.reordered(reo_.perm, p_.n);
     }
     det_.detect(p_, dom_);
     if constexpr (Model::has_history) {
@@ -638,6 +648,7 @@ class Simulation {
   View<History**> wall_hist_, wall_scratch_;
   EffectHistory<Exec, CohHistory> coh_h_{"history/cohesion"};
   EffectHistory<Exec, typename RollingSet::History> roll_h_{"history/rolling"};
+  LiquidFilms<Exec> liquid_;
   View<index_t*> inv_;
   SlotForces<mem> slot_forces_;
   View<real**> wall_load_;      ///< per-particle wall loads of a recorded step (recordWallLoads)

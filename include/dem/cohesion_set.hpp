@@ -52,6 +52,29 @@ struct CohesionSet {
 
   /// "capillary+lubrication" (empty for none), in the registry's order.
   std::string names() const { return Parts::namesMasked(mask); }
+
+  /// The registry lists the capillary bridge first, so its history is the joined history's first
+  /// part (none in a dry-only build).
+  static constexpr bool kHasCapillary = Parts::template indexOf<CapillaryBridge>() == 0;
+  static_assert(kHasCapillary || Parts::template indexOf<CapillaryBridge>() < 0,
+                "CohesionSet: the capillary bridge must come first in CohesionLaws (its history is reached as first())");
+  /// Whether the capillary effect is on with conserved liquid (kernels/liquid.hpp runs).
+  KOKKOS_FORCEINLINE_FUNCTION bool conservesLiquid() const {
+    if constexpr (kHasCapillary) return (mask & 1u) != 0 && parts.head.conserved();
+    else return false;
+  }
+  /// The history a slot keeps once out of every named effect's range: the default one, except
+  /// that a bridge holding conserved liquid ruptures (its volume is returned by the liquid pass).
+  KOKKOS_FORCEINLINE_FUNCTION History released(History h) const {
+    History out{};
+    if constexpr (kHasCapillary) {
+      if (conservesLiquid() && h.first().formed == real(1)) {
+        out.first().formed = CapillaryBridge::kRuptured;
+        out.first().volume = h.first().volume;
+      }
+    }
+    return out;
+  }
 };
 
 /// f(law) for every effect of a list (host side: building a set from a scene).

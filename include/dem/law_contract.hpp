@@ -30,6 +30,9 @@
 //   (whatever the history was: a bridge ruptures), and with range() = 0 at a wall it never acts
 //   there: the pair pass skips such slots and the gather such walls without calling the law
 //   (kernels/effects.hpp). Not checkable at compile time; tests/test_model_space.cpp checks it.
+//   One exception, opt-in: a capillary bridge holding conserved liquid ruptures into
+//   CapillaryBridge::kRuptured with its volume kept, for the liquid pass to return it
+//   (CohesionSet::released, kernels/liquid.hpp; tests/test_liquid.cpp).
 #pragma once
 #include <type_traits>
 #include <utility>

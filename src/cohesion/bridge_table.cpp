@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace dem {
 namespace cohesion {
@@ -85,6 +86,20 @@ CapillaryBridge buildCapillaryBridge(const CapillaryParams& p, long* shots) {
     const double th = p.angle_rule == PairAngleRule::Max ? std::max(a, b) : 0.5 * (a + b);
     return std::min(std::max(th, 0.0), thmax);
   };
+  const int nl = p.volume_levels;
+  if (nl == 1 || nl < 0) throw std::invalid_argument("buildCapillaryBridge: volume_levels is 0 or >= 2");
+  if (nl > 0 && !(p.min_bridge_fraction > 0 && p.min_bridge_fraction < 1))
+    throw std::invalid_argument("buildCapillaryBridge: min_bridge_fraction in (0, 1)");
+  const int lcols = 1 + 2 * p.n_nodes;
+  if (nl > 0) {
+    law.n_levels = nl;
+    law.volume_fraction = real(p.volume_fraction);
+    law.phi_min = real(p.min_bridge_fraction);
+    law.inv_log_phi_min = real(1 / std::log(p.min_bridge_fraction));
+    law.levels = decltype(law.levels)("dem::CapillaryBridge::levels", nb * nb * nl, lcols);
+  }
+  auto lhost = Kokkos::create_mirror_view(law.levels);
+  Kokkos::deep_copy(lhost, real(0));
   long total = 0;
   for (int a = 0; a < ns; ++a) {
     for (int b = a; b <= ns; ++b) {
@@ -110,9 +125,32 @@ CapillaryBridge buildCapillaryBridge(const CapillaryParams& p, long* shots) {
           host(r, CapillaryBridge::kHeader + p.n_nodes + k) = real(t.slope[k] / ell);
         }
       }
+      for (int lv = 0; lv < nl; ++lv) {  // conserved liquid: the same pair at smaller volumes
+        BridgeTable tl;
+        if (lv == nl - 1) {
+          tl = t;  // phi = 1: the fixed-volume table itself
+        } else {
+          BridgeParams bl = bp;
+          bl.V = bp.V * std::pow(p.min_bridge_fraction, 1.0 - double(lv) / (nl - 1));
+          tl = buildBridgeTable(bl, p.n_nodes, p.eps);
+          total += tl.shots;
+          if (!(tl.S_c > 0))
+            throw std::runtime_error("buildCapillaryBridge: no Laplace-Young bridge at " + std::to_string(bl.V) +
+                                     " m^3 (raise capillary.min_bridge_fraction)");
+        }
+        for (int r : {a * nb + b, b * nb + a}) {
+          const int row = r * nl + lv;
+          lhost(row, 0) = real(tl.S_c / ell);
+          for (int k = 0; k < p.n_nodes; ++k) {
+            lhost(row, 1 + k) = real(tl.F[k] / ell);
+            lhost(row, 1 + p.n_nodes + k) = real(tl.slope[k] / ell);
+          }
+        }
+      }
     }
   }
   Kokkos::deep_copy(law.table, host);
+  Kokkos::deep_copy(law.levels, lhost);
   if (shots) *shots = total;
   return law;
 }

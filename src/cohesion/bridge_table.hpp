@@ -42,6 +42,10 @@ struct CapillaryParams {
   PairAngleRule angle_rule = PairAngleRule::Max;
   int n_nodes = 64;
   double eps = 0.1;
+  /// Conserved liquid (0: the source's fixed volume): tables at this many bridge volumes
+  /// phi V_0, phi from min_bridge_fraction to 1, equal steps in ln(phi) (CapillaryBridge::levels).
+  int volume_levels = 0;
+  double min_bridge_fraction = 0.01;
 };
 
 /// Build the law: a table for every species pair and species-wall pair (sphere-plane).

@@ -20,7 +20,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   CsvWriter series(opt.out_dir + "/series.csv", {"time", "kinetic_energy", "contacts"});
   auto row = [&]() { series.row({sim.time(), hs.kineticEnergy(), double(sim.contactCount())}); };
   SteppingLoop<Sim> loop(sim, scene, opt, writer);  // resumes from --resume if given
-  hs.pull(sim.particles());
+  hs.pull(sim.particles(), sim.liquid().film());
   row();
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
   const double dt = sim.dt();
@@ -44,7 +44,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
     const bool snap = s % snap_every == 0 || s == total;
     const bool ser = s % series_every == 0 || s == total;
     if (snap || ser) {
-      hs.pull(sim.particles());
+      hs.pull(sim.particles(), sim.liquid().film());
       if (ser) row();
       if (snap) {
         writer.write(hs.snapshot(sim.time(), sim.stepCount()));
@@ -54,7 +54,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
     loop.afterStep(s);
     prog.update(s, sim.time());
   }
-  hs.pull(sim.particles());
+  hs.pull(sim.particles(), sim.liquid().film());
   const double wall = prog.elapsed();
   const KineticEnergy ke = hs.kinetic();
   nlohmann::json j;
@@ -85,6 +85,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"final_data", "final.data"}};
+  addLiquidJson(j, sim, su.init);
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] box done: %ld steps in %.3g s of stepping (%.3g particle-steps/s, %.3g ns per particle-step); outputs in %s/\n",

@@ -33,6 +33,7 @@ struct HostState {
   typename Kokkos::View<real*, typename Sim::mem>::HostMirror radius, mass;
   typename Kokkos::View<int*, typename Sim::mem>::HostMirror species;
   typename Kokkos::View<gid_t*, typename Sim::mem>::HostMirror gid;
+  typename Kokkos::View<real*, typename Sim::mem>::HostMirror liquid;  ///< conserved liquid: films (else empty)
 
   explicit HostState(const P& p)
       : x(Kokkos::create_mirror_view(p.x)), v(Kokkos::create_mirror_view(p.v)),
@@ -41,8 +42,13 @@ struct HostState {
         mass(Kokkos::create_mirror_view(p.mass)), species(Kokkos::create_mirror_view(p.species)),
         gid(Kokkos::create_mirror_view(p.gid)) {}
 
-  void pull(const P& p) {
+  /// The particles, and with conserved liquid (`film`: Simulation::liquid().film()) their films.
+  void pull(const P& p, const Kokkos::View<real*, typename Sim::mem>& film = {}) {
     Kokkos::fence();
+    if (film.extent(0) > 0) {
+      if (liquid.extent(0) != film.extent(0)) liquid = Kokkos::create_mirror_view(film);
+      Kokkos::deep_copy(liquid, film);
+    }
     Kokkos::deep_copy(x, p.x); Kokkos::deep_copy(v, p.v); Kokkos::deep_copy(w, p.w);
     Kokkos::deep_copy(f, p.f); Kokkos::deep_copy(t, p.t); Kokkos::deep_copy(radius, p.radius);
     Kokkos::deep_copy(mass, p.mass); Kokkos::deep_copy(species, p.species); Kokkos::deep_copy(gid, p.gid);
@@ -57,6 +63,7 @@ struct HostState {
     s.x = x.data(); s.v = v.data(); s.w = w.data(); s.radius = radius.data();
     s.species = species.data();
     s.id = reinterpret_cast<const std::int64_t*>(gid.data());
+    if (liquid.extent(0) == size_t(n())) s.liquid = liquid.data();
     return s;
   }
   KineticEnergy kinetic() const {
@@ -109,6 +116,24 @@ inline nlohmann::json timingJson(const StepTimer& t, index_t n, int threads, con
           {"ns_per_particle_step", ps > 0 ? 1e9 * t.seconds() / ps : 0.0},
           {"threads", threads},
           {"backend", backend}};
+}
+
+/// summary.json "liquid", with conserved liquid only: where the liquid is at the end (films, pair
+/// and wall bridges) and how far the total moved from the sum of the initial films.
+template <class Sim>
+void addLiquidJson(nlohmann::json& j, const Sim& sim, const InitialState& init) {
+  if (!sim.liquid().on()) return;
+  double initial = 0;
+  for (double v : init.liquid) initial += v;
+  const LiquidTotals t = sim.liquidTotals();
+  j["liquid"] = {{"initial_m3", initial},
+                 {"total_m3", t.total()},
+                 {"film_m3", t.film},
+                 {"pair_bridges_m3", t.pair_bridges},
+                 {"wall_bridges_m3", t.wall_bridges},
+                 {"pair_bridges", t.n_pair_bridges},
+                 {"wall_bridges", t.n_wall_bridges},
+                 {"relative_change", initial > 0 ? (t.total() - initial) / initial : 0.0}};
 }
 
 inline std::string finalTitle(const Scene& scene, long step, double time) {

@@ -117,7 +117,7 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
           buildRolling(scene));
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Simulation<Exec, Model>> hs(sim.particles());
-  hs.pull(sim.particles());
+  hs.pull(sim.particles(), sim.liquid().film());
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
 
   const bool plane = scene.impact.target == "plane";
@@ -173,7 +173,7 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
   for (; s < cap; ++s) {
     if (s >= total && !rec.attached()) break;  // past run.duration only while still interacting
     sim.step();
-    hs.pull(sim.particles());
+    hs.pull(sim.particles(), sim.liquid().film());
     const Kin k = kin();
     const index_t a = find(gid_t(ip));
     // The gather adds m g to the contact forces last, so this is exactly zero without a contact force.

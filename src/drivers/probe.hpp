@@ -55,7 +55,7 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
 
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Simulation<Exec, Model>> hs(sim.particles());
-  hs.pull(sim.particles());
+  hs.pull(sim.particles(), sim.liquid().film());
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
 
   const gid_t g_move = plane ? gid_t(0) : gid_t(1);

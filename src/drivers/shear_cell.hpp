@@ -146,7 +146,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
     }
   };
   SteppingLoop<Sim> loop(sim, scene, opt, writer);  // resumes from --resume if given
-  hs.pull(sim.particles());
+  hs.pull(sim.particles(), sim.liquid().film());
   mean.add(sim.bodyState(), lay.area);
   analyse(true);
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
@@ -182,7 +182,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
     const bool ser = s % series_every == 0 || s == settle || s == total || last || check;
     bool snap = s % snap_every == 0 || s == settle || last;
     if (ser || snap) {
-      hs.pull(sim.particles());
+      hs.pull(sim.particles(), sim.liquid().film());
       if (ser) analyse(true);
       if (check && stationaryNow()) {
         stopped_because = "stationary";
@@ -202,7 +202,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
     prog.update(s, sim.time(), extra);
     if (last) break;
   }
-  hs.pull(sim.particles());
+  hs.pull(sim.particles(), sim.liquid().film());
   const double wall = prog.elapsed();
 
   // Pictures: the side view, the profiles, IS against time.
@@ -303,6 +303,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"profiles", "profiles.csv"}, {"profile_mean", "profile_mean.csv"}, {"image", "side.png"}, {"profiles_plot", "profiles.png"},
                 {"segregation_plot", "segregation.png"}, {"final_data", "final.data"}};
+  addLiquidJson(j, sim, su.init);
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] shear cell done in %.1f s: lid %.4g -> %.4g mm, IS %.3f; outputs in %s/\n", wall,

@@ -99,7 +99,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     drawDrumCrossSection(path, R, int(hs.n()), hs.x.data(), hs.radius.data(), hs.species.data(), title);
   };
   SteppingLoop<Sim> loop(sim, scene, opt, writer);  // resumes from --resume if given
-  hs.pull(sim.particles());
+  hs.pull(sim.particles(), sim.liquid().film());
   analyse();
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
   const double dt = sim.dt();
@@ -136,7 +136,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     loop.step(last_snap_time);
     bool snap = s % snap_every == 0 || s == total || last;
     if (snap || ser) {
-      hs.pull(sim.particles());
+      hs.pull(sim.particles(), sim.liquid().film());
       if (ser) analyse();
       if (check && stationaryNow()) {
         stopped_because = "stationary";
@@ -250,6 +250,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"image", "drum.png"}, {"segregation_plot", "segregation.png"}, {"final_data", "final.data"},
                 {"radial_profile", "radial_profile.csv"}, {"radial_profile_plot", "radial_profile.png"}};
+  addLiquidJson(j, sim, su.init);
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] done in %.1f s (%.3g particle-steps/s): IS %.3f -> %.3f; outputs in %s/\n", wall,

@@ -137,7 +137,7 @@ SnapshotWriter::SnapshotWriter(const std::string& dir, const std::string& scene_
   for (const auto& p : old_snapshots) fs::remove(p);
 }
 
-int SnapshotWriter::write(const SnapshotData<double>& s) { return writeDoubles(s, s.v, s.w, s.radius); }
+int SnapshotWriter::write(const SnapshotData<double>& s) { return writeDoubles(s, s.v, s.w, s.liquid, s.radius); }
 
 int SnapshotWriter::write(const SnapshotData<float>& s) {
   if (s.n < 0) throw std::invalid_argument("SnapshotWriter::write: n < 0");
@@ -145,11 +145,12 @@ int SnapshotWriter::write(const SnapshotData<float>& s) {
   if (n > 0 && (!s.v || !s.w || !s.radius))
     throw std::invalid_argument("SnapshotWriter::write: null velocity, angular velocity or radius");
   std::vector<double> v(s.v, s.v + 3 * n), w(s.w, s.w + 3 * n), r(s.radius, s.radius + n);
+  std::vector<double> liq = s.liquid ? std::vector<double>(s.liquid, s.liquid + n) : std::vector<double>();
   SnapshotData<double> d{s.time, s.step, s.n, s.x, nullptr, nullptr, nullptr, s.species, s.id};
-  return writeDoubles(d, v.data(), w.data(), r.data());
+  return writeDoubles(d, v.data(), w.data(), s.liquid ? liq.data() : nullptr, r.data());
 }
 
-int SnapshotWriter::writeDoubles(const SnapshotData<double>& s, const double* v, const double* w,
+int SnapshotWriter::writeDoubles(const SnapshotData<double>& s, const double* v, const double* w, const double* liquid,
                                  const double* radius) {
   if (s.n < 0) throw std::invalid_argument("SnapshotWriter::write: n < 0");
   if (s.n > 0 && (!s.x || !v || !w || !radius || !s.species || !s.id))
@@ -169,6 +170,7 @@ int SnapshotWriter::writeDoubles(const SnapshotData<double>& s, const double* v,
     writeDataset(file, "radius", H5T_NATIVE_DOUBLE, radius, n, 1);
     writeDataset(file, "species", H5T_NATIVE_INT, s.species, n, 1);
     writeDataset(file, "id", H5T_NATIVE_INT64, s.id, n, 1);
+    if (liquid) writeDataset(file, "liquid", H5T_NATIVE_DOUBLE, liquid, n, 1);
     writeScalarAttribute(file, "time", H5T_NATIVE_DOUBLE, s.time);
     writeScalarAttribute(file, "step", H5T_NATIVE_INT64, static_cast<std::int64_t>(s.step));
     writeScalarAttribute(file, "index", H5T_NATIVE_INT64, static_cast<std::int64_t>(k));
@@ -178,6 +180,7 @@ int SnapshotWriter::writeDoubles(const SnapshotData<double>& s, const double* v,
   times_.push_back(s.time);
   steps_.push_back(s.step);
   counts_.push_back(s.n);
+  liquid_.push_back(liquid != nullptr);
   publishIndex();  // only now does the index claim snapshot k
   publishXdmf();
   return k;
@@ -253,10 +256,12 @@ void SnapshotWriter::publishXdmf() const {
     const struct { const char* name; const char* kind; const char* type; int prec; bool vec; } attrs[] = {
         {"velocity", "Vector", "Float", 8, true},     {"angular_velocity", "Vector", "Float", 8, true},
         {"radius", "Scalar", "Float", 8, false},      {"species", "Scalar", "Int", 4, false},
-        {"id", "Scalar", "Int", 8, false}};
-    for (const auto& a : attrs)
+        {"id", "Scalar", "Int", 8, false},            {"liquid", "Scalar", "Float", 8, false}};
+    for (const auto& a : attrs) {
+      if (std::string(a.name) == "liquid" && !liquid_[k]) continue;
       x << "    <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.kind << "\" Center=\"Node\">\n"
         << item(a.vec ? n3 : n1, a.type, a.prec, a.name) << "    </Attribute>\n";
+    }
     x << "   </Grid>\n";
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";

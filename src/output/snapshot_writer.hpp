@@ -3,7 +3,8 @@
 // Layout of an output directory DIR:
 //   DIR/snapshots/snap_NNNNNN.h5   one self-contained file per snapshot (NNNNNN = 0,1,2,...):
 //       /position (n x 3 double) [m], /velocity (n x 3) [m/s], /angular_velocity (n x 3) [rad/s],
-//       /radius (n) [m], /species (n int32), /id (n int64); root attributes time [s] (double),
+//       /radius (n) [m], /species (n int32), /id (n int64), with conserved liquid /liquid (n) [m^3]
+//       (each particle's free film); root attributes time [s] (double),
 //       step (int64), index (int64).
 //   DIR/particles.h5               the index: root attributes "scene" (TOML text, string),
 //       "snapshot_count" (int64); datasets /index/time, /index/step; /snapshots/NNNNNN = HDF5
@@ -50,6 +51,7 @@ struct SnapshotData {
   const Real* radius = nullptr;     ///< n [m]
   const int* species = nullptr;     ///< n
   const std::int64_t* id = nullptr; ///< n global ids (dem::gid_t)
+  const Real* liquid = nullptr;     ///< n free film volumes [m^3] (conserved liquid; null: none, not written)
 };
 
 class SnapshotWriter {
@@ -85,7 +87,7 @@ class SnapshotWriter {
     int cols = 1;
     std::vector<std::string> column_names;
   };
-  int writeDoubles(const SnapshotData<double>& snap, const double* v, const double* w,
+  int writeDoubles(const SnapshotData<double>& snap, const double* v, const double* w, const double* liquid,
                    const double* radius);
   void publishIndex() const;
   void publishXdmf() const;
@@ -95,6 +97,7 @@ class SnapshotWriter {
   std::vector<double> times_;
   std::vector<std::int64_t> steps_;
   std::vector<int> counts_;  ///< particles per snapshot (for the XDMF dimensions)
+  std::vector<bool> liquid_;  ///< whether each snapshot has /liquid
   std::map<std::string, Table> tables_;
 };
 

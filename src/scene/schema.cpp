@@ -28,7 +28,8 @@ const Keys kNormalModels = lawNames(normalLaws());
 const Keys kTangentialModels = lawNames(tangentialLaws());
 const Keys kCohesionEffects = lawNames(cohesiveEffects());
 const Keys kRollingModels = lawNames(rollingLaws());
-const Keys kCapillaryKeys = {"surface_tension", "bridge_volume_fraction", "table_points"};
+const Keys kCapillaryKeys = {"surface_tension", "bridge_volume_fraction", "table_points", "liquid",
+                             "film_volume_fraction", "volume_levels", "min_bridge_fraction"};
 const Keys kLubricationKeys = {"viscosity", "min_gap", "max_gap"};
 const Keys kVdwKeys = {"min_separation", "cutoff"};
 const Keys kCoulombKeys = {"relative_permittivity", "cutoff"};

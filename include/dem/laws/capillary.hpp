@@ -17,6 +17,15 @@
 //    differ from the species' nominal ones by a common factor (liquid volume scaling with the
 //    particle volume, as the source's 0.1 % rule does) reads the exact scaled force.
 //  * range(si, sj, Ri, Rj) = S_c of the pair (0 for dry pairs).
+//  * Conserved liquid (beyond the source; opt-in, n_levels > 0; docs/liquid.md): a bridge holds
+//    its own volume V (History::volume) instead of the fixed V_0 = volume_fraction x the volume of
+//    the larger body. F and S_c at phi = V / V_0 in [phi_min, 1] come from n_levels tables built
+//    at phi_k = phi_min^(1 - k/(n_levels-1)) (same q map, same nodes), read at the same sigma =
+//    S / S_c(phi) and blended linearly in ln(phi); S_c(phi) is blended the same way. At phi = 1
+//    the result is the fixed-volume table's, bit for bit. The law only reads V and reports the
+//    events: a touching pair without a bridge becomes kPending, a bridge that ruptures becomes
+//    kRuptured with its volume kept; the liquid pass (kernels/liquid.hpp) gives a pending pair
+//    its volume from the partners' films and returns a ruptured bridge's volume to them.
 #pragma once
 #include <Kokkos_Core.hpp>
 
@@ -41,9 +50,14 @@ struct CapillaryBridge {
   static constexpr const char* name = "capillary";
 
   struct History {
-    real formed;  ///< 1 while a bridge exists, else 0
+    real formed;  ///< 1 while a bridge exists, else 0 (conserved liquid also: kPending, kRuptured)
+    real volume;  ///< conserved liquid: the bridge's liquid volume [m^3] (0 with the fixed volume)
     KOKKOS_INLINE_FUNCTION void flip() {}
   };
+  /// Conserved liquid: a touching pair without a bridge, waiting for liquid from the films.
+  static constexpr real kPending = real(2);
+  /// Conserved liquid: a bridge ruptured in this force pass; its volume goes back to the films.
+  static constexpr real kRuptured = real(-1);
 
   /// Row layout of `table` (one row per ordered pair a*(n_species+1)+b, the last index = wall):
   /// [0] S_c/ell, [1] eps, [2] 1/ln(1+1/eps), [3] reserved, [4, 4+N) F/ell [N/m], [4+N, 4+2N) slopes.
@@ -52,7 +66,23 @@ struct CapillaryBridge {
   int n_nodes = 0;
   Kokkos::View<real**, Kokkos::LayoutRight> table;
 
+  // Conserved liquid (n_levels = 0: the source's fixed volume). Row r * n_levels + k of `levels`:
+  // [0] S_c/ell at phi_k, [1, 1+N) F/ell [N/m], [1+N, 1+2N) slopes; k = n_levels - 1 is phi = 1.
+  int n_levels = 0;
+  real volume_fraction = 0;  ///< V_0 / volume of the larger body
+  real phi_min = 0;          ///< smallest bridge volume / V_0 tabulated (a smaller one does not form)
+  real inv_log_phi_min = 0;  ///< 1 / ln(phi_min)
+  Kokkos::View<real**, Kokkos::LayoutRight> levels;
+
   KOKKOS_INLINE_FUNCTION int row(int si, int sj) const { return si * (n_species + 1) + sj; }
+  KOKKOS_INLINE_FUNCTION bool conserved() const { return n_levels > 0; }
+  /// Whether the pair (species row, sj = n_species: the wall) forms bridges at all.
+  KOKKOS_INLINE_FUNCTION bool wetPair(int si, int sj) const { return table(row(si, sj), 0) > real(0); }
+  /// V_0 of the pair: volume_fraction x the volume of the larger body (Rj <= 0: a plane, R_i).
+  KOKKOS_INLINE_FUNCTION real targetVolume(real Ri, real Rj) const {
+    const real R = Rj > Ri ? Rj : Ri;
+    return volume_fraction * real(4.188790204786390984616857844372670512) * R * R * R;
+  }
 
   /// Pair length unit ell = R_i R_j / (R_i + R_j); Rj <= 0 means a plane wall (ell = R_i).
   KOKKOS_INLINE_FUNCTION static real lengthUnit(real Ri, real Rj) {
@@ -76,23 +106,61 @@ struct CapillaryBridge {
     return ell * hermiteLookup(f, f + n_nodes, n_nodes, q * real(n_nodes - 1));
   }
 
-  KOKKOS_FORCEINLINE_FUNCTION ContactForce force(int si, int sj, real /*Ri*/, real /*Rj*/,
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce force(int si, int sj, real Ri, real Rj,
                                                  const ContactState& c, History& h) const {
+    if (n_levels > 0) return forceConserved(si, sj, Ri, Rj, c, h);
     const int r = row(si, sj);
     const real ell = c.R_star;
     const real sc = table(r, 0);
     if (!(sc > real(0)) || !(ell > real(0)) || !math::isfinite(c.overlap)) {
-      h.formed = real(0);
+      h = History{};
       return {real(0), zero3()};
     }
     const real S = -c.overlap;
     if (c.overlap > real(0)) {
       h.formed = real(1);  // (re-)formed or kept by the contact
     } else if (!(h.formed > real(0)) || !(S < sc * ell)) {
-      h.formed = real(0);  // never formed, or ruptured
+      h = History{};  // never formed, or ruptured
       return {real(0), zero3()};
     }
     return {-bridgeForce(r, ell, math::max(S, real(0))), zero3()};
+  }
+
+  /// A bridge of volume h.volume (conserved liquid); see the header.
+  KOKKOS_FORCEINLINE_FUNCTION ContactForce forceConserved(int si, int sj, real Ri, real Rj, const ContactState& c,
+                                                          History& h) const {
+    const int r = row(si, sj);
+    const real ell = c.R_star;
+    const bool bridged = h.formed == real(1);
+    if (!bridged || !(table(r, 0) > real(0)) || !(ell > real(0)) || !math::isfinite(c.overlap)) {
+      if (bridged) {
+        h.formed = kRuptured;  // a state with no bridge: the liquid goes back
+      } else {
+        h.formed = c.overlap > real(0) && table(r, 0) > real(0) ? kPending : real(0);
+        h.volume = real(0);
+      }
+      return {real(0), zero3()};
+    }
+    const real nl = real(n_levels - 1);
+    const real phi = h.volume / targetVolume(Ri, Rj);
+    const real u = math::clamp(nl * (real(1) - math::log(phi) * inv_log_phi_min), real(0), nl);
+    int k = static_cast<int>(math::floor(u));
+    if (k > n_levels - 2) k = n_levels - 2;
+    const real wt = u - real(k);
+    const real* lo = &levels(r * n_levels + k, 0);
+    const real* hi = &levels(r * n_levels + k + 1, 0);
+    const real sc = (real(1) - wt) * lo[0] + wt * hi[0];
+    const real S = -c.overlap;
+    if (!(c.overlap > real(0)) && !(S < sc * ell)) {
+      h.formed = kRuptured;
+      return {real(0), zero3()};
+    }
+    const real sigma = math::clamp(math::max(S, real(0)) / (sc * ell), real(0), real(1));
+    const real t = real(1) - math::sqrt(real(1) - sigma);
+    const real q = math::log(real(1) + t / table(r, 1)) * table(r, 2) * real(n_nodes - 1);
+    const real f_lo = hermiteLookup(lo + 1, lo + 1 + n_nodes, n_nodes, q);
+    const real f_hi = hermiteLookup(hi + 1, hi + 1 + n_nodes, n_nodes, q);
+    return {-ell * ((real(1) - wt) * f_lo + wt * f_hi), zero3()};
   }
 };
 
