@@ -27,13 +27,13 @@ struct LiquidViews {
   Kokkos::View<real* [2], Mem> offer;  ///< per slot: what first (0) and second (1) give a forming bridge [m^3]
 };
 
-template <class Exec>
+/// H: the joined cohesion history (CohesionSet::History), whose first part is the bridge's.
+template <class Exec, class H>
 void exchangeLiquid(const Particles<typename Exec::memory_space>& p,
                     const ContactList<typename Exec::memory_space>& cl,
-                    const HistoryStore<typename CohesionSet::History, typename Exec::memory_space>& pairs,
-                    const Kokkos::View<typename CohesionSet::History**, typename Exec::memory_space>& walls,
+                    const HistoryStore<H, typename Exec::memory_space>& pairs,
+                    const Kokkos::View<H**, typename Exec::memory_space>& walls,
                     const CapillaryBridge& law, const LiquidViews<typename Exec::memory_space>& lv) {
-  using H = typename CohesionSet::History;
   constexpr real kPending = CapillaryBridge::kPending, kRuptured = CapillaryBridge::kRuptured;
   const auto off = cl.offsets, troff = cl.tr_offsets, trs = cl.tr_slots;
   const auto first = cl.first, second = cl.second;
@@ -123,5 +123,34 @@ struct LiquidTotals {
   long n_pair_bridges = 0, n_wall_bridges = 0;
   double total() const { return film + pair_bridges + wall_bridges; }
 };
+
+/// The totals, summed on the host in the particles' and slots' order.
+template <class Mem, class H>
+LiquidTotals liquidTotals(const Kokkos::View<real*, Mem>& film, const HistoryStore<H, Mem>& pairs,
+                          const Kokkos::View<H**, Mem>& walls, index_t n_slots) {
+  LiquidTotals t;
+  Kokkos::fence();
+  const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), film);
+  for (size_t i = 0; i < f.extent(0); ++i) t.film += double(f(i));
+  const auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pairs.w);
+  const HistoryStore<H, Kokkos::HostSpace> host(hw);
+  for (index_t s = 0; s < n_slots; ++s) {
+    H h = host.load(s);
+    if (h.first().formed == real(1)) {
+      t.pair_bridges += double(h.first().volume);
+      ++t.n_pair_bridges;
+    }
+  }
+  const auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), walls);
+  for (size_t i = 0; i < w.extent(0); ++i)
+    for (size_t k = 0; k < w.extent(1); ++k) {
+      H h = w(i, k);
+      if (h.first().formed == real(1)) {
+        t.wall_bridges += double(h.first().volume);
+        ++t.n_wall_bridges;
+      }
+    }
+  return t;
+}
 
 }  // namespace dem

@@ -30,7 +30,7 @@ class LiquidFilms {
     if (!on_) return;
     if (film.size() != size_t(n))
       throw std::logic_error("Simulation: conserved liquid needs InitialState::liquid, one film volume per particle");
-    if constexpr (CohesionSet::kHasCapillary) law_ = set.parts.head;
+    law_ = set.capillary();
     lv_.film = Kokkos::View<real*, mem>("dem::Liquid::film", n);
     auto h = Kokkos::create_mirror_view(lv_.film);
     for (index_t i = 0; i < n; ++i) {
@@ -52,35 +52,15 @@ class LiquidFilms {
     if (!on_) return;
     if (lv_.offer.extent(0) < size_t(cl.n_slots))
       lv_.offer = Kokkos::View<real* [2], mem>("dem::Liquid::offer", cl.n_slots + cl.n_slots / 4 + 16);
-    exchangeLiquid<Exec>(p, cl, hist.pairs(), hist.walls(), law_, lv_);
+    if constexpr (CohesionSet::kHasCapillary) exchangeLiquid<Exec>(p, cl, hist.pairs(), hist.walls(), law_, lv_);
   }
 
   /// Where the liquid is now (host sums in the particles' and slots' order).
   LiquidTotals totals(const ContactList<mem>& cl, const EffectHistory<Exec, H>& hist) const {
-    LiquidTotals t;
-    if (!on_) return t;
-    Kokkos::fence();
-    const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), lv_.film);
-    for (size_t i = 0; i < f.extent(0); ++i) t.film += double(f(i));
     if constexpr (CohesionSet::kHasCapillary) {
-      const auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), hist.pairs().w);
-      const HistoryStore<H, Kokkos::HostSpace> pairs(hw);
-      for (index_t s = 0; s < cl.n_slots; ++s) {
-        H h = pairs.load(s);
-        if (h.first().formed == real(1)) {
-          t.pair_bridges += double(h.first().volume);
-          ++t.n_pair_bridges;
-        }
-      }
-      const auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), hist.walls());
-      for (size_t i = 0; i < w.extent(0); ++i)
-        for (size_t k = 0; k < w.extent(1); ++k)
-          if (w(i, k).first().formed == real(1)) {
-            t.wall_bridges += double(w(i, k).first().volume);
-            ++t.n_wall_bridges;
-          }
+      if (on_) return liquidTotals(lv_.film, hist.pairs(), hist.walls(), cl.n_slots);
     }
-    return t;
+    return LiquidTotals{};
   }
 
   void save(Checkpoint& c) const {

@@ -39,4 +39,12 @@ if(Python3_Interpreter_FOUND)
                    --dem $<TARGET_FILE:dem> --figure $<TARGET_FILE:dem_figure>
                    --runs ${CMAKE_CURRENT_BINARY_DIR}/shear_quick --out ${CMAKE_CURRENT_BINARY_DIR}/shear_quick/results)
   set_tests_properties(science.shear_study_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 900)
+  # The poured-heap study in quick mode (bench/science/heap_repose.py): 240 spheres poured in 3 batches,
+  # mu_r 0 and 0.4 for both rolling laws (a few seconds); fails when a run fails, an angle is missing or
+  # a figure is missing. A smoke test, not the science.
+  add_test(NAME science.heap_repose_quick
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/science/heap_repose.py --quick --fresh
+                   --dem $<TARGET_FILE:dem> --figure $<TARGET_FILE:dem_figure>
+                   --runs ${CMAKE_CURRENT_BINARY_DIR}/heap_quick --out ${CMAKE_CURRENT_BINARY_DIR}/heap_quick/results)
+  set_tests_properties(science.heap_repose_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 300)
 endif()

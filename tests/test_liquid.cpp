@@ -32,6 +32,9 @@ using Dry = Model<ThorntonNormal, MindlinTangential>;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kR = 1e-3;
 constexpr bool kDouble = sizeof(real) == 8;
+// films and bridge volumes are `real`: rounding of a few operations, and of ~1000 exchanges' sums
+constexpr double kTol = kDouble ? 1e-14 : 1e-6;
+constexpr double kSumTol = kDouble ? 1e-13 : 1e-4;
 const std::string kScenes = std::string(DEM_SOURCE_DIR) + "/scenes/";
 
 CapillaryParams lawParams(int levels, bool wall_wet = true) {
@@ -223,23 +226,23 @@ TEST(LiquidExchange, BridgeTakesHalfFromEachFilmAndGivesItBackOnRupture) {
   auto sim = simOf(b);
   LiquidTotals t = sim.liquidTotals();
   EXPECT_EQ(t.n_pair_bridges, 1);
-  EXPECT_NEAR(t.pair_bridges / V0, 1.0, 1e-15);
+  EXPECT_NEAR(t.pair_bridges / V0, 1.0, kTol);
   std::vector<double> f = films(sim);
-  EXPECT_NEAR(f[0] / V0, 1.5, 1e-14);
-  EXPECT_NEAR(f[1] / V0, 2.5, 1e-14);
+  EXPECT_NEAR(f[0] / V0, 1.5, kTol);
+  EXPECT_NEAR(f[1] / V0, 2.5, kTol);
   setVelocity(sim, 0, -0.2);  // fast enough to break free (slower, the bridge captures the pair)
   setVelocity(sim, 1, 0.2);
   long steps = 0;
   while (sim.liquidTotals().n_pair_bridges == 1 && steps < 200000) {
     sim.run(10);
     steps += 10;
-    ASSERT_NEAR(sim.liquidTotals().total() / (5 * V0), 1.0, 1e-14);
+    ASSERT_NEAR(sim.liquidTotals().total() / (5 * V0), 1.0, kTol);
   }
   t = sim.liquidTotals();
   EXPECT_EQ(t.n_pair_bridges, 0) << "the bridge never ruptured";
   f = films(sim);
-  EXPECT_NEAR(f[0] / V0, 2.0, 1e-14);
-  EXPECT_NEAR(f[1] / V0, 3.0, 1e-14);
+  EXPECT_NEAR(f[0] / V0, 2.0, kTol);
+  EXPECT_NEAR(f[1] / V0, 3.0, kTol);
 }
 
 // A film too small for all its new bridges is shared equally; a particle with no film forms no
@@ -251,23 +254,23 @@ TEST(LiquidExchange, ScarceFilmIsSharedAndAnEmptyFilmFormsNoBridge) {
     auto sim = simOf(pairs({-d, 0.0, d}, {5.0, 0.4, 5.0}));
     const LiquidTotals t = sim.liquidTotals();
     EXPECT_EQ(t.n_pair_bridges, 2);
-    EXPECT_NEAR(t.pair_bridges / V0, 2 * 0.7, 1e-14);
+    EXPECT_NEAR(t.pair_bridges / V0, 2 * 0.7, kTol);
     const auto f = films(sim);
-    EXPECT_NEAR(f[1] / V0, 0.0, 1e-14);
-    EXPECT_NEAR(f[0] / V0, 4.5, 1e-14);
-    EXPECT_NEAR(t.total() / V0, 10.4, 1e-14);
+    EXPECT_NEAR(f[1] / V0, 0.0, kTol);
+    EXPECT_NEAR(f[0] / V0, 4.5, kTol);
+    EXPECT_NEAR(t.total() / V0, 10.4, kTol);
   }
   {  // one dry film: no bridge, films untouched, and no attraction: the pair comes apart freely
     auto sim = simOf(pairs({0.0, d}, {5.0, 0.0}));
     EXPECT_EQ(sim.liquidTotals().n_pair_bridges, 0);
     sim.run(20);
     EXPECT_EQ(sim.liquidTotals().n_pair_bridges, 0);
-    EXPECT_EQ(films(sim)[0], 5.0 * V0);
+    EXPECT_EQ(films(sim)[0], double(real(5.0 * V0)));
   }
   {  // offers of 0.003 V_0 each: below phi_min = 0.01, the liquid stays on the films
     auto sim = simOf(pairs({0.0, d}, {0.003, 0.003}));
     EXPECT_EQ(sim.liquidTotals().n_pair_bridges, 0);
-    EXPECT_EQ(films(sim)[1], 0.003 * V0);
+    EXPECT_EQ(films(sim)[1], double(real(0.003 * V0)));
   }
 }
 
@@ -283,8 +286,8 @@ TEST(LiquidExchange, WallBridgeTakesAndReturnsTheParticlesLiquid) {
   auto sim = simOf(b, walls);
   LiquidTotals t = sim.liquidTotals();
   EXPECT_EQ(t.n_wall_bridges, 1);
-  EXPECT_NEAR(t.wall_bridges / V0, 1.0, 1e-15);
-  EXPECT_NEAR(films(sim)[0] / V0, 2.0, 1e-14);
+  EXPECT_NEAR(t.wall_bridges / V0, 1.0, kTol);
+  EXPECT_NEAR(films(sim)[0] / V0, 2.0, kTol);
   auto& p = sim.particles();
   auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.v);
   v(0, 1) = real(0.3);  // fast enough to break free
@@ -292,7 +295,7 @@ TEST(LiquidExchange, WallBridgeTakesAndReturnsTheParticlesLiquid) {
   sim.run(5000);
   t = sim.liquidTotals();
   EXPECT_EQ(t.n_wall_bridges, 0);
-  EXPECT_NEAR(films(sim)[0] / V0, 3.0, 1e-14);
+  EXPECT_NEAR(films(sim)[0] / V0, 3.0, kTol);
 }
 
 // A wet granular gas: 512 spheres at random velocities (up to 0.5 m/s a component) in a periodic
@@ -334,7 +337,7 @@ TEST(LiquidExchange, WetGasConservesLiquidAndMatchesAcrossBackendsAndRestarts) {
   for (int k = 0; k < 10; ++k) {
     a.run(100);
     const LiquidTotals t = a.liquidTotals();
-    EXPECT_NEAR(t.total() / initial, 1.0, 1e-13) << "after " << a.stepCount() << " steps";
+    EXPECT_NEAR(t.total() / initial, 1.0, kSumTol) << "after " << a.stepCount() << " steps";
     max_bridges = std::max(max_bridges, t.n_pair_bridges);
     const std::vector<double> now = films(a);
     for (size_t i = 0; i < now.size(); ++i) refilled += now[i] > prev[i];

@@ -284,4 +284,40 @@ TEST(Phase, CommandLine) {
   EXPECT_TRUE(std::filesystem::exists(png));
 }
 
+// A [[pair]] hamaker reaches `dem phase` as it reaches the law: without one the Bond-number ratios
+// are the closed form of eq. 8.25-8.26; with a cross-pair override the ratios are the Bond
+// numbers' own (the closed form assumes Gamma12 = sqrt(Gamma11 Gamma22)), with a note saying so.
+TEST(Phase, PairOverrideOfTheHamakerConstantReachesThePrediction) {
+  std::ifstream in(std::string(DEM_SOURCE_DIR) + "/scenes/tumbler.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  auto insertAfter = [&](const std::string& at, const std::string& what) {
+    const size_t k = text.find(at);
+    ASSERT_NE(k, std::string::npos) << at;
+    text.insert(k + at.size(), what);
+  };
+  insertAfter("[model]\n", "cohesion = [\"van_der_waals\"]\n");
+  insertAfter("name = \"large\"\n", "hamaker = 6.5e-20\n");
+  insertAfter("name = \"small\"\n", "hamaker = 2.6e-19\n");
+  insertAfter("[wall]", "\nhamaker = 6.5e-20");
+  text += "\n[van_der_waals]\n";
+  const dem::Scene plain = dem::parseScene(text, "vdw.toml");
+  const ph::Report a = ph::analyse(plain).at(0);
+  EXPECT_NEAR(a.pairs[0].bond / a.pairs[2].bond, a.stat.r1, 1e-9 * a.stat.r1);
+  EXPECT_NEAR(a.pairs[1].bond / a.pairs[2].bond, a.stat.r2, 1e-9 * a.stat.r2);
+  const dem::Scene over =
+      dem::parseScene(text + "\n[[pair]]\nspecies = [\"large\", \"small\"]\nhamaker = 1.3e-18\n", "vdw_pair.toml");
+  const ph::Report b = ph::analyse(over).at(0);
+  // the cross pair's Bond number scales with its Gamma: 1.3e-18 / sqrt(6.5e-20 x 2.6e-19) = 10
+  EXPECT_NEAR(b.pairs[2].bond / a.pairs[2].bond, 10.0, 1e-9);
+  EXPECT_EQ(b.pairs[0].bond, a.pairs[0].bond);
+  EXPECT_NEAR(b.stat.r1, a.stat.r1 / 10, 1e-9 * a.stat.r1);
+  EXPECT_NEAR(b.stat.r2, a.stat.r2 / 10, 1e-9 * a.stat.r2);
+  EXPECT_EQ(b.stat.phase(), ph::Phase::M);  // a strong unlike bond mixes
+  bool noted = false;
+  for (const auto& n : b.notes) noted = noted || n.find("[[pair]]") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
 }  // namespace t_phase

@@ -58,15 +58,24 @@ struct CohesionSet {
   static constexpr bool kHasCapillary = Parts::template indexOf<CapillaryBridge>() == 0;
   static_assert(kHasCapillary || Parts::template indexOf<CapillaryBridge>() < 0,
                 "CohesionSet: the capillary bridge must come first in CohesionLaws (its history is reached as first())");
-  /// Whether the capillary effect is on with conserved liquid (kernels/liquid.hpp runs).
+  /// Whether the capillary effect is on with conserved liquid (kernels/liquid.hpp runs). (The
+  /// member templates below only make their bodies dependent, so a dry-only build compiles them.)
+  template <class S = CohesionSet>
   KOKKOS_FORCEINLINE_FUNCTION bool conservesLiquid() const {
-    if constexpr (kHasCapillary) return (mask & 1u) != 0 && parts.head.conserved();
+    if constexpr (S::kHasCapillary) return (mask & 1u) != 0 && static_cast<const S*>(this)->parts.head.conserved();
     else return false;
+  }
+  /// The capillary law (a default one when the registry has none).
+  template <class S = CohesionSet>
+  CapillaryBridge capillary() const {
+    if constexpr (S::kHasCapillary) return static_cast<const S*>(this)->parts.head;
+    else return CapillaryBridge{};
   }
   /// The history a slot keeps once out of every named effect's range: the default one, except
   /// that a bridge holding conserved liquid ruptures (its volume is returned by the liquid pass).
-  KOKKOS_FORCEINLINE_FUNCTION History released(History h) const {
-    History out{};
+  template <class HH = History>
+  KOKKOS_FORCEINLINE_FUNCTION HH released(HH h) const {
+    HH out{};
     if constexpr (kHasCapillary) {
       if (conservesLiquid() && h.first().formed == real(1)) {
         out.first().formed = CapillaryBridge::kRuptured;

@@ -220,16 +220,37 @@ Report vdwReport(const Scene& s, double g) {
   r.alpha = o.s1.density / o.s2.density;
   r.beta = o.s1.radius / o.s2.radius;
   const double R1 = o.s1.radius, R2 = o.s2.radius, p1 = o.s1.density, p2 = o.s2.density;
-  r.pairs = {{"small-small", vdwBondNumber(G1, g, R1, p1, R1, p1)},
-             {"large-large", vdwBondNumber(G2, g, R2, p2, R2, p2)},
-             {"small-large", vdwBondNumber(std::sqrt(G1 * G2), g, R1, p1, R2, p2)},
-             {"small-wall", vdwBondNumber(std::sqrt(G1 * Gw), g, R1, p1, kInf, 0)},
-             {"large-wall", vdwBondNumber(std::sqrt(G2 * Gw), g, R2, p2, kInf, 0)}};
-  if (!(G1 > 0) || !(G2 > 0))
+  // A [[pair]] table's surface_energy (JKR) or hamaker (van der Waals) replaces the pair's rule
+  // sqrt(Gamma_a Gamma_b), as it does in the laws (src/model_factory.hpp).
+  const int wall = int(s.species.size());
+  bool overridden = false;  // a particle pair's Gamma is not the rule's
+  auto pairG = [&](int a, int b, double rule) {
+    for (const PairSpec& ps : s.pairs) {
+      if (ps.a != std::min(a, b) || ps.b != std::max(a, b)) continue;
+      const std::optional<double>& v = jkr ? ps.surface_energy : ps.hamaker;
+      if (!v) continue;
+      if (b != wall) overridden = true;
+      return jkr ? *v : *v / (12 * kPi * d0 * d0);
+    }
+    return rule;
+  };
+  const double G11 = pairG(o.i1, o.i1, G1), G22 = pairG(o.i2, o.i2, G2), G12 = pairG(o.i1, o.i2, std::sqrt(G1 * G2));
+  r.pairs = {{"small-small", vdwBondNumber(G11, g, R1, p1, R1, p1)},
+             {"large-large", vdwBondNumber(G22, g, R2, p2, R2, p2)},
+             {"small-large", vdwBondNumber(G12, g, R1, p1, R2, p2)},
+             {"small-wall", vdwBondNumber(pairG(o.i1, wall, std::sqrt(G1 * Gw)), g, R1, p1, kInf, 0)},
+             {"large-wall", vdwBondNumber(pairG(o.i2, wall, std::sqrt(G2 * Gw)), g, R2, p2, kInf, 0)}};
+  if (!(G11 > 0) || !(G22 > 0) || !(G12 > 0))
     throw SceneError(s.source + ": the van der Waals Bond number needs a surface energy (or Hamaker constant) > 0 "
-                     "for both species");
-  r.x = std::sqrt(G1 / G2);
+                     "for both species and their pair");
+  r.x = std::sqrt(G11 / G22);
   r.stat = vdwRatios(r.alpha, r.beta, r.x);
+  if (overridden) {  // eq. 8.25-8.26 assume Gamma_12 = sqrt(Gamma_11 Gamma_22): use the Bond numbers themselves
+    r.stat.r1 = r.pairs[0].bond / r.pairs[2].bond;
+    r.stat.r2 = r.pairs[1].bond / r.pairs[2].bond;
+    r.notes.push_back("[[pair]] overrides Gamma of a particle pair: R1 = Bo11/Bo12 and R2 = Bo22/Bo12 from the "
+                      "Bond numbers, not eq. 8.25-8.26 (which assume Gamma12 = sqrt(Gamma11 Gamma22))");
+  }
   r.governing = Diagram::VanDerWaals;
   return r;
 }
