@@ -420,10 +420,12 @@ class Simulation {
   const LiquidFilms<Exec>& liquid() const { return liquid_; }
   LiquidTotals liquidTotals() const { return liquid_.totals(cl_, coh_h_); }
   /// "thornton+mindlin+capillary+lubrication": the laws, the named effects in registry order, then
-  /// the rolling law ("+rolling=epsd") when there is one.
+  /// the rolling law ("+rolling=epsd") when there is one, and "+liquid=conserved" with conserved
+  /// liquid (so a checkpoint never resumes under the other liquid model).
   std::string modelName() const {
     return Model::name() + (coh_.any() ? "+" + coh_.names() : std::string()) +
-           (roll_.any() ? "+rolling=" + roll_.name() : std::string());
+           (roll_.any() ? "+rolling=" + roll_.name() : std::string()) +
+           (coh_.conservesLiquid() ? "+liquid=conserved" : std::string());
   }
   /// Largest surface gap at which the model or a named effect acts for this pair (0: contact only).
   double range(const PairInfo& pair) const {

@@ -365,6 +365,14 @@ TEST(LiquidExchange, WetGasConservesLiquidAndMatchesAcrossBackendsAndRestarts) {
   r.save(c2);
   EXPECT_EQ(c1.f64["liquid/film"], c2.f64["liquid/film"]);
   EXPECT_EQ(c1.f64["particles/x"], c2.f64["particles/x"]);
+  // the fixed-volume model does not resume a conserved-liquid checkpoint (nor the other way round)
+  EXPECT_NE(a.modelName().find("+liquid=conserved"), std::string::npos) << a.modelName();
+  Bed fixed = g;
+  fixed.scene.cohesion.liquid_conserved = false;
+  fixed.init.liquid.clear();
+  auto f = simOf(fixed);
+  const std::string e = dem::test::errorOf<std::runtime_error>([&] { f.restore(c1); });
+  EXPECT_NE(e.find("liquid=conserved"), std::string::npos) << e;
 }
 
 TEST(LiquidScene, KeysAndRefusals) {
