@@ -17,6 +17,7 @@
 #include "dem/cohesion_set.hpp"
 #include "dem/rolling_set.hpp"
 #include "effect_history.hpp"
+#include "lid_body.hpp"
 #include "liquid_films.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
@@ -48,44 +49,6 @@ struct InitialState {
 /// what to change. The state at the last completed snapshot is what the caller should keep.
 struct GuardError : std::runtime_error {
   using std::runtime_error::runtime_error;
-};
-
-/// The rigid bodies of a shear cell (include/dem/bodies.hpp): which species are frozen into the
-/// fixed floor and into the lid, the planes that back them, and the lid's equation of motion. The
-/// lid moves streamwise (+x) at `lid_speed` from `shear_start` on and is free along y:
-///   M dV/dt = F_y - r(t) W - gamma M V,   r(t) = min(1, t / load_ramp)  (1 when load_ramp = 0),
-/// V >= -approach_speed until the bed carries the full load (the lid is lowered, not dropped),
-/// F_y the particles' force on the lid (its beads and its plane), W = M g + P A its full load
-/// (weight plus the applied pressure), integrated by velocity Verlet with the particles.
-struct BodyParams {
-  BodyMotion motion;          ///< species roles (no body species: no bodies, nothing is paid)
-  int fixed_plane = -1;       ///< wall index of the plane backing the fixed body (-1: none)
-  int lid_plane = -1;         ///< wall index of the lid's plane (-1: none); it moves with the lid
-  int side_walls[2] = {-1, -1};  ///< walls whose loads are reported too (-1: none)
-  double lid_mass = 0;        ///< M [kg] (> 0 when the lid has particles or a plane)
-  double lid_load = 0;        ///< W: the full downward load on the lid [N]
-  double lid_damping = 0;     ///< gamma [1/s]
-  double load_ramp = 0;       ///< [s]
-  double lid_speed = 0;       ///< U [m/s]
-  double shear_start = 0;     ///< time the lid starts moving streamwise [s]
-  double speed_ramp = 0;      ///< the streamwise speed rises linearly from 0 to U over this time [s]
-  /// Until it has landed the lid is lowered, not dropped: its downward speed is capped at this
-  /// (0 = no cap), as a ring is set down on the bed. Landed: the particles carry its full load
-  /// (F_y >= W once the load ramp is over); from then on it is free.
-  double approach_speed = 0;
-  bool any() const { return motion.any(); }
-};
-
-/// The state of the bodies after the last force pass (Simulation::bodyState()).
-struct BodyState {
-  double lid_height = 0;          ///< the lid plane's y [m] (NaN without a lid plane)
-  double lid_vx = 0, lid_vy = 0;  ///< [m/s]
-  double lid_load = 0;            ///< the load r(t) W acting now [N]
-  bool landed = false;            ///< the particles have carried the lid's full load (approach over)
-  double landed_time = -1;        ///< when [s] (-1: not yet)
-  double force_lid[3] = {0, 0, 0};    ///< force of the particles on the lid [N]
-  double force_fixed[3] = {0, 0, 0};  ///< force of the particles on the fixed body (floor) [N]
-  double force_side[2][3] = {};       ///< force of the particles on each side wall [N]
 };
 
 struct SimulationParams {
@@ -179,19 +142,20 @@ class Simulation {
     coh_h_.init(coh_.keepsHistory(), n, walls_.count());
     roll_h_.init(roll_.keepsHistory(), n, walls_.count());
     liquid_.init(coh_, init.liquid, n);
-    has_bodies_ = prm_.bodies.any();
+    lid_ = LidBody<Exec>(prm_.bodies);
+    has_bodies_ = lid_.any();
     if (has_bodies_) allocateWallLoads();
     rebuild(/*force_reorder=*/true);
     computeForces(has_bodies_);
-    if (has_bodies_) updateBodies();
+    if (has_bodies_) lid_.update(p_, wall_load_, walls_, prm_.gravity, 0.0);
   }
 
   /// Advance one velocity-Verlet step.
   void step() {
     const bool rec = record_walls_ || has_bodies_;
     if (has_bodies_) {
-      halfKickLid();
-      kickBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion, /*drift=*/true);
+      lid_.halfKick(prm_.dt, time_, walls_);
+      kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/true);
     } else {
       kickDrift<Exec>(p_, real(prm_.dt));
     }
@@ -199,9 +163,9 @@ class Simulation {
     advanceWalls();
     computeForces(rec);
     if (has_bodies_) {
-      updateBodies(time_ + prm_.dt);
-      halfKickLid();
-      kickBodies<Exec>(p_, real(prm_.dt), prm_.bodies.motion, /*drift=*/false);
+      lid_.update(p_, wall_load_, walls_, prm_.gravity, time_ + prm_.dt);
+      lid_.halfKick(prm_.dt, time_, walls_);
+      kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/false);
     } else {
       kick<Exec>(p_, real(prm_.dt));
     }
@@ -219,10 +183,10 @@ class Simulation {
   }
 
   /// The bodies after the last force pass (forces of that pass, velocities of the last kick).
-  const BodyState& bodyState() const { return body_state_; }
+  const BodyState& bodyState() const { return lid_.state(); }
   /// Change the lid's full load W [N] or its damping rate gamma [1/s] from the next step on.
-  void setLidLoad(double load_newton) { prm_.bodies.lid_load = load_newton; }
-  void setLidDamping(double gamma) { prm_.bodies.lid_damping = gamma; }
+  void setLidLoad(double load_newton) { lid_.setLoad(load_newton); }
+  void setLidDamping(double gamma) { lid_.setDamping(gamma); }
   /// True when the last completed step recorded the wall loads.
   bool wallLoadsRecorded() const { return loads_step_ == step_ && step_ >= 0 && wall_load_.extent(0) > 0; }
   /// The loads of the last recorded step, one per wall (planes first, then the drum), each summed
@@ -311,7 +275,7 @@ class Simulation {
     coh_h_.save(c, cl_.n_slots);
     roll_h_.save(c, cl_.n_slots);
     liquid_.save(c);
-    if (has_bodies_) c.f64["bodies/lid"] = packBodies();
+    if (has_bodies_) c.f64["bodies/lid"] = lid_.pack();
     const auto* wb = reinterpret_cast<const std::uint8_t*>(&walls_);
     c.bytes["walls"].assign(wb, wb + sizeof(WallSet));
   }
@@ -391,7 +355,7 @@ class Simulation {
     if (wb.size() != sizeof(WallSet)) throw std::runtime_error("checkpoint walls do not match this build");
     std::memcpy(static_cast<void*>(&walls_), wb.data(), sizeof(WallSet));
     if (has_bodies_) {
-      unpackBodies(need(c.f64, "bodies/lid"));
+      lid_.unpack(need(c.f64, "bodies/lid"));
     }
     time_ = c.time;
     step_ = long(c.step);
@@ -446,79 +410,6 @@ class Simulation {
     const size_t cols = size_t(wall_load_columns) * size_t(walls_.count());
     if (wall_load_.extent(0) != size_t(p_.n) || wall_load_.extent(1) != cols)
       wall_load_ = View<real**>("dem::Simulation::wall_load", p_.n, cols);
-  }
-
-  /// The lid's velocity at time t (streamwise once shearing, vertical from the integration), into
-  /// the motion the kernels read and onto the lid's plane.
-  void setLidVelocity(double t) {
-    BodyParams& b = prm_.bodies;
-    const double ramp = b.speed_ramp > 0 ? std::min(1.0, (t - b.shear_start) / b.speed_ramp) : 1.0;
-    const double vx = t >= b.shear_start ? b.lid_speed * ramp : 0.0;
-    b.motion.lid_v[0] = real(vx);
-    b.motion.lid_v[1] = real(lid_vy_);
-    b.motion.lid_v[2] = real(0);
-    if (b.lid_plane >= 0) {
-      PlaneWall& pl = walls_.planes[b.lid_plane];
-      pl.velocity[0] = real(vx);
-      pl.velocity[1] = real(lid_vy_);
-      pl.velocity[2] = real(0);
-    }
-    body_state_.lid_vx = vx;
-    body_state_.lid_vy = lid_vy_;
-  }
-
-  /// Half a velocity-Verlet kick of the lid's vertical velocity (capped while it is being lowered:
-  /// BodyParams::approach_speed), then its velocity at the step's start time onto the kernels.
-  void halfKickLid() {
-    const BodyParams& b = prm_.bodies;
-    lid_vy_ += 0.5 * prm_.dt * lid_ay_;
-    if (b.approach_speed > 0 && !body_state_.landed && lid_vy_ < -b.approach_speed) lid_vy_ = -b.approach_speed;
-    setLidVelocity(time_);
-  }
-
-  /// The lid's integration state and the last body loads, for checkpoints (bitwise restarts).
-  std::vector<double> packBodies() const {
-    const BodyState& st = body_state_;
-    std::vector<double> v = {lid_vy_, lid_ay_, st.lid_height, st.lid_vx, st.lid_vy, st.lid_load, st.landed ? 1.0 : 0.0,
-                             st.landed_time};
-    for (int d = 0; d < 3; ++d) v.insert(v.end(), {st.force_lid[d], st.force_fixed[d], st.force_side[0][d], st.force_side[1][d]});
-    return v;
-  }
-  void unpackBodies(const std::vector<double>& v) {
-    if (v.size() != 20) throw std::runtime_error("checkpoint bodies/lid has the wrong size");
-    BodyState& st = body_state_;
-    lid_vy_ = v[0]; lid_ay_ = v[1]; st.lid_height = v[2]; st.lid_vx = v[3]; st.lid_vy = v[4]; st.lid_load = v[5];
-    st.landed = v[6] != 0.0;
-    st.landed_time = v[7];
-    for (int d = 0; d < 3; ++d) {
-      st.force_lid[d] = v[size_t(8 + 4 * d)];
-      st.force_fixed[d] = v[size_t(9 + 4 * d)];
-      st.force_side[0][d] = v[size_t(10 + 4 * d)];
-      st.force_side[1][d] = v[size_t(11 + 4 * d)];
-    }
-  }
-
-  /// Sum the loads of the last force pass on the bodies and the lid's acceleration at time t
-  /// from them: (F_y - r(t) W) / M - gamma V.
-  void updateBodies(double t = 0.0) {
-    const BodyParams& b = prm_.bodies;
-    bodyLoads<Exec>(p_, b.motion, wall_load_, b.fixed_plane, b.lid_plane, b.side_walls,
-                    (b.side_walls[0] >= 0) + (b.side_walls[1] >= 0), prm_.gravity, body_scratch_, body_out_);
-    const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), body_out_);
-    BodyState& st = body_state_;
-    for (int d = 0; d < 3; ++d) {
-      st.force_fixed[d] = h(body_load_fixed + d);
-      st.force_lid[d] = h(body_load_lid + d);
-      for (int k = 0; k < 2; ++k) st.force_side[k][d] = b.side_walls[k] >= 0 ? h(body_load_extra + 3 * k + d) : 0.0;
-    }
-    const double ramp = b.load_ramp > 0 ? std::min(1.0, t / b.load_ramp) : 1.0;
-    st.lid_load = ramp * b.lid_load;
-    st.lid_height = b.lid_plane >= 0 ? walls_.planes[b.lid_plane].point[1] : std::nan("");
-    if (!st.landed && ramp >= 1.0 && b.lid_load > 0 && st.force_lid[1] >= b.lid_load) {
-      st.landed = true;
-      st.landed_time = t;
-    }
-    if (b.lid_mass > 0) lid_ay_ = (st.force_lid[1] - st.lid_load) / b.lid_mass - b.lid_damping * lid_vy_;
   }
 
   void advanceWalls() {
@@ -656,10 +547,7 @@ class Simulation {
   View<real**> wall_load_;      ///< per-particle wall loads of a recorded step (recordWallLoads)
   bool record_walls_ = false;
   bool has_bodies_ = false;     ///< prm_.bodies has body species (shear cell)
-  double lid_vy_ = 0, lid_ay_ = 0;  ///< the lid's vertical velocity [m/s] and acceleration [m/s^2]
-  BodyState body_state_;
-  View<double**> body_scratch_;
-  View<double*> body_out_;
+  LidBody<Exec> lid_;
   long loads_step_ = -1;        ///< the step whose force pass recorded wall_load_ (-1: none)
   double time_ = 0;
   long step_ = 0;
