@@ -82,7 +82,7 @@ class EffectHistory {
     walls_ = Kokkos::View<H**, mem>(key_ + "_walls", n, n_walls);
     auto h = Kokkos::create_mirror_view(walls_);
     if (sw.size() != h.span() * sizeof(H)) throw layoutError(key_ + "_walls");
-    std::memcpy(static_cast<void*>(h.data()), sw.data(), sw.size());
+    if (!sw.empty()) std::memcpy(static_cast<void*>(h.data()), sw.data(), sw.size());  // none: no walls
     Kokkos::deep_copy(walls_, h);
   }
 

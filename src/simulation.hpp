@@ -344,7 +344,7 @@ class Simulation {
         wall_hist_ = View<History**>("dem::History::walls", n, walls_.count());
         auto h = Kokkos::create_mirror_view(wall_hist_);
         if (src.size() != h.span() * sizeof(History)) throw layoutError("history/walls");
-        std::memcpy(static_cast<void*>(h.data()), src.data(), src.size());
+        if (!src.empty()) std::memcpy(static_cast<void*>(h.data()), src.data(), src.size());  // none: no walls
         Kokkos::deep_copy(wall_hist_, h);
       }
     }

@@ -347,12 +347,15 @@ TEST(LiquidExchange, WetGasConservesLiquidAndMatchesAcrossBackendsAndRestarts) {
               max_bridges, refilled, a.liquidTotals().total() / initial - 1);
   EXPECT_GT(max_bridges, 50);
   EXPECT_GT(refilled, 100) << "hardly any bridge ruptured: the test exercises little but formation";
+  auto saved = [](const auto& sim) {
+    Checkpoint c;
+    sim.save(c);
+    return c;
+  };
   // the default backend (OpenMP in the OpenMP build) gives the same films bit for bit
   auto b = simOf<Kokkos::DefaultExecutionSpace>(g);
   b.run(1000);
-  Checkpoint ca, cb;
-  a.save(ca);
-  b.save(cb);
+  Checkpoint ca = saved(a), cb = saved(b);
   EXPECT_EQ(ca.f64["liquid/film"], cb.f64["liquid/film"]);
   EXPECT_EQ(ca.bytes["history/cohesion_pairs"], cb.bytes["history/cohesion_pairs"]);
   // a restart from the checkpoint continues bit for bit
@@ -360,9 +363,7 @@ TEST(LiquidExchange, WetGasConservesLiquidAndMatchesAcrossBackendsAndRestarts) {
   auto r = simOf(g);
   r.restore(ca);
   r.run(300);
-  Checkpoint c1, c2;
-  a.save(c1);
-  r.save(c2);
+  Checkpoint c1 = saved(a), c2 = saved(r);
   EXPECT_EQ(c1.f64["liquid/film"], c2.f64["liquid/film"]);
   EXPECT_EQ(c1.f64["particles/x"], c2.f64["particles/x"]);
   // the fixed-volume model does not resume a conserved-liquid checkpoint (nor the other way round)
