@@ -43,8 +43,6 @@ void exchangeLiquid(const Particles<typename Exec::memory_space>& p,
   const auto hp = pairs;
   const auto hw = walls;
   const int nw = int(walls.extent(1));
-  const int wall_row = law.n_species;
-  const auto species = p.species;
   const CapillaryBridge cap = law;
   const real phi_min = law.phi_min;
   Kokkos::parallel_for(
@@ -81,7 +79,7 @@ void exchangeLiquid(const Particles<typename Exec::memory_space>& p,
           if (h.first().formed != kPending) continue;
           const real v0 = cap.targetVolume(radius(i), real(0));
           const real o = share < v0 ? share : v0;
-          if (o > real(0) && o >= phi_min * v0 && cap.wetPair(species(i), wall_row)) {
+          if (o > real(0) && o >= phi_min * v0) {  // pending only at a wet wall (the law's rule)
             h.first().formed = real(1);
             h.first().volume = o;
             hw(i, k) = h;
@@ -115,42 +113,6 @@ void exchangeLiquid(const Particles<typename Exec::memory_space>& p,
         for (index_t k = troff(i); k < troff(i + 1); ++k) free -= offer(trs(k), 1);
         film(i) = free;
       });
-}
-
-/// Liquid totals [m^3]: on the films, in pair bridges, in wall bridges, and the bridge counts.
-struct LiquidTotals {
-  double film = 0, pair_bridges = 0, wall_bridges = 0;
-  long n_pair_bridges = 0, n_wall_bridges = 0;
-  double total() const { return film + pair_bridges + wall_bridges; }
-};
-
-/// The totals, summed on the host in the particles' and slots' order.
-template <class Mem, class H>
-LiquidTotals liquidTotals(const Kokkos::View<real*, Mem>& film, const HistoryStore<H, Mem>& pairs,
-                          const Kokkos::View<H**, Mem>& walls, index_t n_slots) {
-  LiquidTotals t;
-  Kokkos::fence();
-  const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), film);
-  for (size_t i = 0; i < f.extent(0); ++i) t.film += double(f(i));
-  const auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pairs.w);
-  const HistoryStore<H, Kokkos::HostSpace> host(hw);
-  for (index_t s = 0; s < n_slots; ++s) {
-    H h = host.load(s);
-    if (h.first().formed == real(1)) {
-      t.pair_bridges += double(h.first().volume);
-      ++t.n_pair_bridges;
-    }
-  }
-  const auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), walls);
-  for (size_t i = 0; i < w.extent(0); ++i)
-    for (size_t k = 0; k < w.extent(1); ++k) {
-      H h = w(i, k);
-      if (h.first().formed == real(1)) {
-        t.wall_bridges += double(h.first().volume);
-        ++t.n_wall_bridges;
-      }
-    }
-  return t;
 }
 
 }  // namespace dem

@@ -17,6 +17,42 @@
 
 namespace dem {
 
+/// Liquid totals [m^3]: on the films, in pair bridges, in wall bridges, and the bridge counts.
+struct LiquidTotals {
+  double film = 0, pair_bridges = 0, wall_bridges = 0;
+  long n_pair_bridges = 0, n_wall_bridges = 0;
+  double total() const { return film + pair_bridges + wall_bridges; }
+};
+
+/// The totals, summed on the host in the particles' and slots' order.
+template <class Mem, class H>
+LiquidTotals liquidTotals(const Kokkos::View<real*, Mem>& film, const HistoryStore<H, Mem>& pairs,
+                          const Kokkos::View<H**, Mem>& walls, index_t n_slots) {
+  LiquidTotals t;
+  Kokkos::fence();
+  const auto f = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), film);
+  for (size_t i = 0; i < f.extent(0); ++i) t.film += double(f(i));
+  const auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pairs.w);
+  const HistoryStore<H, Kokkos::HostSpace> host(hw);
+  for (index_t s = 0; s < n_slots; ++s) {
+    H h = host.load(s);
+    if (h.first().formed == real(1)) {
+      t.pair_bridges += double(h.first().volume);
+      ++t.n_pair_bridges;
+    }
+  }
+  const auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), walls);
+  for (size_t i = 0; i < w.extent(0); ++i)
+    for (size_t k = 0; k < w.extent(1); ++k) {
+      H h = w(i, k);
+      if (h.first().formed == real(1)) {
+        t.wall_bridges += double(h.first().volume);
+        ++t.n_wall_bridges;
+      }
+    }
+  return t;
+}
+
 template <class Exec>
 class LiquidFilms {
  public:

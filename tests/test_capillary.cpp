@@ -245,7 +245,7 @@ TEST(CapillaryLaw, FormationAndRupture) {
   // reference: direct solution for the pair (species 0, 0): theta 20 deg, V = 0.1 % of 4/3 pi R^3
   LaplaceYoungSolver s(params(1, 20));
   EXPECT_NEAR(Sc / s.ruptureDistance(), 1, kDouble ? 1e-12 : 1e-6);
-  CapillaryBridge::History h{0};
+  CapillaryBridge::History h{0, 0};
   const double tol = 2e-4;
   // approach from a gap: nothing yet
   EXPECT_EQ(L.force(0, 0, kR, kR, state(-0.5 * Sc, kR, kR), h).Fn, 0);
@@ -279,7 +279,7 @@ TEST(CapillaryLaw, FormationAndRupture) {
 
 TEST(CapillaryLaw, DrySpeciesAndWall) {
   const CapillaryBridge L = law();
-  CapillaryBridge::History h{0};
+  CapillaryBridge::History h{0, 0};
   for (int s : {0, 1, 2}) {  // any pair with the dry species 2: no range, no force, no bridge
     EXPECT_EQ(L.range(2, s, kR, kR), 0);
     EXPECT_EQ(L.range(s, 2, kR, kR), 0);
@@ -306,7 +306,7 @@ TEST(CapillaryLaw, DrySpeciesAndWall) {
 TEST(CapillaryLaw, RadiusScaling) {
   const CapillaryBridge L = law();
   EXPECT_NEAR(L.range(0, 0, 2 * kR, 2 * kR) / L.range(0, 0, kR, kR), 2, kRound);
-  CapillaryBridge::History h{1}, g{1};
+  CapillaryBridge::History h{1, 0}, g{1, 0};
   const double S = 0.3 * L.range(0, 0, kR, kR);
   const double F1 = L.force(0, 0, kR, kR, state(-S, kR, kR), h).Fn;
   const double F2 = L.force(0, 0, 2 * kR, 2 * kR, state(-2 * S, 2 * kR, 2 * kR), g).Fn;
@@ -319,7 +319,7 @@ TEST(CapillaryLaw, SymmetryAndNoNaN) {
   const CapillaryBridge L = law();
   const double Sc = L.range(0, 1, kR, 0.5 * kR);
   for (double ov : {1e-6, 0.0, -0.3 * Sc, -0.99 * Sc}) {
-    CapillaryBridge::History hi{1}, hj{1};
+    CapillaryBridge::History hi{1, 0}, hj{1, 0};
     const Vec3 n = {0.6, 0.0, 0.8};
     const ContactForce fi = L.force(0, 1, kR, 0.5 * kR, state(ov, kR, 0.5 * kR, n), hi);
     const ContactForce fj = L.force(1, 0, 0.5 * kR, kR, state(ov, 0.5 * kR, kR, -n), hj);
@@ -329,7 +329,7 @@ TEST(CapillaryLaw, SymmetryAndNoNaN) {
     EXPECT_LT(fi.Fn, 0);
   }
   // extreme inputs
-  CapillaryBridge::History h{1};
+  CapillaryBridge::History h{1, 0};
   for (double ov : {0.0, -Sc, -Sc * (1 - 1e-15), 1e-300, -1e-300, 1.0, -1e300, 1e300}) {
     const ContactForce f = L.force(0, 1, kR, 0.5 * kR, state(ov, kR, 0.5 * kR), h);
     EXPECT_TRUE(std::isfinite(f.Fn)) << ov;
@@ -354,13 +354,13 @@ TEST(CapillaryLaw, RunsInKernel) {
         ContactState c;
         c.overlap = -Sc * real(k) / real(100);
         c.R_star = R / 2;
-        CapillaryBridge::History h{1};
+        CapillaryBridge::History h{1, 0};
         acc += L.force(0, 0, R, R, c, h).Fn;
       },
       sum);
   double ref = 0;
   for (int k = 0; k < 100; ++k) {
-    CapillaryBridge::History h{1};
+    CapillaryBridge::History h{1, 0};
     ref += L.force(0, 0, R, R, state(-Sc * real(k) / real(100), kR, kR), h).Fn;
   }
   EXPECT_NEAR(sum / ref, 1, kRound);

@@ -82,7 +82,9 @@ TEST(LiquidLaw, FullVolumeBridgeIsTheFixedLawBitForBit) {
       const ContactForce b = cons.force(p.si, p.sj, real(p.Ri), real(p.Rj), c, hc);
       EXPECT_EQ(a.Fn, b.Fn) << g;
       EXPECT_EQ(hf.formed == 0, hc.formed == CapillaryBridge::kRuptured) << g;
-      if (g < 1) EXPECT_EQ(hc.formed, 1) << g;
+      if (g < 1) {
+        EXPECT_EQ(hc.formed, 1) << g;
+      }
     }
   }
 }

@@ -736,7 +736,7 @@ TEST(Stability, LiquidBridgeExactlyAtRupture) {
     c.R_star = real(Rs);
     c.m_star = 1;
     c.dt = 1e-6;
-    CapillaryBridge::History h{1};
+    CapillaryBridge::History h{1, 0};
     const ContactForce f = cb.force(0, 0, real(R), real(R), c, h);
     EXPECT_TRUE(std::isfinite(double(f.Fn))) << "S = " << S;
     EXPECT_LE(double(f.Fn), 0.0) << "S = " << S;

@@ -76,8 +76,6 @@ struct CapillaryBridge {
 
   KOKKOS_INLINE_FUNCTION int row(int si, int sj) const { return si * (n_species + 1) + sj; }
   KOKKOS_INLINE_FUNCTION bool conserved() const { return n_levels > 0; }
-  /// Whether the pair (species row, sj = n_species: the wall) forms bridges at all.
-  KOKKOS_INLINE_FUNCTION bool wetPair(int si, int sj) const { return table(row(si, sj), 0) > real(0); }
   /// V_0 of the pair: volume_fraction x the volume of the larger body (Rj <= 0: a plane, R_i).
   KOKKOS_INLINE_FUNCTION real targetVolume(real Ri, real Rj) const {
     const real R = Rj > Ri ? Rj : Ri;
