@@ -12,10 +12,16 @@ option(DEM_SERIAL_DISPATCH "Compile the scene drivers for Kokkos::Serial when Ko
 option(DEM_DRY_ONLY "Compile only the dry contact models (for the cohesion cost comparison)" OFF)
 option(DEM_ENABLE_FUZZ "Build the libFuzzer scene-parser target (needs clang; see scripts/fuzz.sh)" OFF)
 option(DEM_NATIVE "Compile for this machine's CPU (-march=native): the vectorised pair pass uses its widest vectors (AVX-512 here). OFF for binaries that must run on other x86-64 CPUs" ON)
+option(DEM_ENABLE_PYTHON "Build the Python module dem (python/; pybind11, NumPy)" ON)
 set(DEM_PRECISION "double" CACHE STRING "Working precision of forces and velocities: double or float")
 set_property(CACHE DEM_PRECISION PROPERTY STRINGS double float)
 
 find_package(Kokkos REQUIRED)
+# Debian's interpreter (its python3-numpy, -h5py, -pytest) even where another python3 comes first on
+# PATH; -DPython3_EXECUTABLE=... chooses another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json REQUIRED)
@@ -60,6 +66,10 @@ target_include_directories(dem_core PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_S
 target_link_libraries(dem_core PUBLIC Kokkos::kokkos Eigen3::Eigen ${HDF5_C_LIBRARIES}
                                       nlohmann_json::nlohmann_json CLI11::CLI11
                                       PkgConfig::TOMLPP PkgConfig::CAIRO)
+if(DEM_ENABLE_PYTHON)
+  # The extension module is a shared object that links this library.
+  set_target_properties(dem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 if(DEM_PRECISION STREQUAL "float")
   target_compile_definitions(dem_core PUBLIC DEM_SINGLE_PRECISION)
 endif()
@@ -80,6 +90,10 @@ target_link_libraries(dem_figure PRIVATE dem::core)
 if(DEM_ENABLE_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(DEM_ENABLE_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
+  add_subdirectory(python)
 endif()
 if(DEM_ENABLE_BENCH)
   add_subdirectory(bench)

@@ -61,7 +61,7 @@ KOKKOS="$HOME/.cache/dem/kokkos-3.4.01-omp"
 [ -f "$KOKKOS/.dem-kokkos-ok" ] || KOKKOS="$(scripts/setup.sh | tail -n 1)"
 
 seed_corpus
-cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+cmake -S "$ROOT" -B "$BUILD" -G Ninja -DDEM_ENABLE_PYTHON=OFF -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKokkos_ROOT="$KOKKOS" -DDEM_ENABLE_FUZZ=ON \
       -DDEM_ENABLE_TESTS=OFF -DDEM_ENABLE_BENCH=OFF >/dev/null
 cmake --build "$BUILD" -j "${DEM_FUZZ_JOBS:-2}" --target scene_fuzzer

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "scene.hpp"
+#include "step_hook.hpp"
 
 namespace dem {
 
@@ -17,6 +18,7 @@ struct RunOptions {
   bool quiet = false;     ///< no progress lines
   double progress_seconds = 2.0;
   std::string resume;     ///< checkpoint to continue from (empty: a fresh run)
+  StepHook* hook = nullptr;  ///< embedding (src/step_hook.hpp): called between steps; not owned
 };
 
 /// Thrown when SIGINT/SIGTERM stopped a run after its checkpoint was written.

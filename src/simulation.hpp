@@ -368,6 +368,8 @@ class Simulation {
   const Particles<mem>& particles() const { return p_; }
   Particles<mem>& particles() { return p_; }
   const ContactList<mem>& contacts() const { return cl_; }
+  /// The pair forces of the last force pass, one row per listed slot (force on `first`).
+  const SlotForces<mem>& slotForces() const { return slot_forces_; }
   const HistoryStore<History, mem>& history() const { return hist_; }
   const View<History**>& wallHistory() const { return wall_hist_; }
   WallSet& walls() { return walls_; }

@@ -91,6 +91,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
     std::fprintf(stderr, "[dem] box done: %ld steps in %.3g s of stepping (%.3g particle-steps/s, %.3g ns per particle-step); outputs in %s/\n",
                  loop.timer().steps(), loop.timer().seconds(), double(j["timing"]["particle_steps_per_second"]),
                  double(j["timing"]["ns_per_particle_step"]), opt.out_dir.c_str());
+  loop.finished();
 }
 
 }  // namespace dem

@@ -21,6 +21,7 @@
 #include "setup_scene.hpp"
 #include "signals.hpp"
 #include "simulation.hpp"
+#include "drivers/sim_view.hpp"
 
 namespace dem {
 
@@ -168,7 +169,7 @@ template <class Sim>
 class SteppingLoop {
  public:
   SteppingLoop(Sim& sim, const Scene& scene, const RunOptions& opt, const SnapshotWriter& writer)
-      : sim_(sim), scene_(scene), writer_(writer), path_(opt.out_dir + "/checkpoint.h5"),
+      : sim_(sim), scene_(scene), writer_(writer), hook_(opt.hook), path_(opt.out_dir + "/checkpoint.h5"),
         cadence_(scene.run.checkpoint_interval > 0
                      ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / sim.dt())))
                      : 0,
@@ -180,7 +181,9 @@ class SteppingLoop {
                    sim_.time());
   }
   /// One step, timed; GuardError gains the last good snapshot (`last_snap_time`, the writer's last).
+  /// An embedding's hook (RunOptions::hook) sees the state before the step.
   void step(double last_snap_time) {
+    if (hook_) hook_->atStep(SimView<Sim>(sim_), false);
     try {
       timer_.step(sim_);
     } catch (const GuardError& e) {
@@ -204,6 +207,10 @@ class SteppingLoop {
     }
   }
   const StepTimer& timer() const { return timer_; }
+  /// After the run's outputs are written: the embedding's hook sees the final state.
+  void finished() {
+    if (hook_) hook_->atStep(SimView<Sim>(sim_), true);
+  }
 
  private:
   void checkpoint() {
@@ -215,6 +222,7 @@ class SteppingLoop {
   Sim& sim_;
   const Scene& scene_;
   const SnapshotWriter& writer_;
+  StepHook* hook_;
   std::string path_;
   CheckpointCadence cadence_;
   StepTimer timer_;

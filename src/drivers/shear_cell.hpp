@@ -308,6 +308,7 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] shear cell done in %.1f s: lid %.4g -> %.4g mm, IS %.3f; outputs in %s/\n", wall,
                  1e3 * lay.lid_height0, 1e3 * sim.bodyState().lid_height, last_is, opt.out_dir.c_str());
+  loop.finished();
 }
 
 }  // namespace dem

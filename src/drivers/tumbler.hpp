@@ -256,6 +256,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     std::fprintf(stderr, "[dem] done in %.1f s (%.3g particle-steps/s): IS %.3f -> %.3f; outputs in %s/\n", wall,
                  double(j["particle_steps_per_second"]), double(j["initial_intensity_of_segregation"]), last_is,
                  opt.out_dir.c_str());
+  loop.finished();
 }
 
 }  // namespace dem
