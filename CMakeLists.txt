@@ -56,8 +56,9 @@ file(GLOB DEM_SRC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAK
 list(FILTER DEM_SRC_SOURCES EXCLUDE REGEX ".*/src/main\\.cpp$")
 # The drivers' two files take most of the library's compile time: listed first, they start first
 # (ninja starts ready jobs in the order of the build file), beside the many small ones.
-list(FILTER DEM_SRC_SOURCES EXCLUDE REGEX ".*/src/run_(openmp|serial)\\.cpp$")
-list(PREPEND DEM_SRC_SOURCES ${CMAKE_SOURCE_DIR}/src/run_openmp.cpp ${CMAKE_SOURCE_DIR}/src/run_serial.cpp)
+list(FILTER DEM_SRC_SOURCES EXCLUDE REGEX ".*/src/run_(openmp|serial|threads)\\.cpp$")
+list(PREPEND DEM_SRC_SOURCES ${CMAKE_SOURCE_DIR}/src/run_openmp.cpp ${CMAKE_SOURCE_DIR}/src/run_threads.cpp
+                             ${CMAKE_SOURCE_DIR}/src/run_serial.cpp)
 
 add_library(dem_core ${DEM_SRC_SOURCES} ${DEM_KERNEL_SOURCES})
 add_library(dem::core ALIAS dem_core)

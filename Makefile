@@ -3,6 +3,7 @@
 #   make test   build and run the test suite (OpenMP preset, then the Serial-only build)
 #   make asan   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer (CI runs it too)
 #   make test-float  the test suite in single precision (the `float` preset; CI runs it too)
+#   make test-threads  the test suite on Kokkos' Threads backend (the `threads` preset; CI runs it too)
 PRESET ?= openmp
 # ctest -j N runs N tests at once, each with OpenMP threads: idle threads spinning (libgomp's default
 # wait policy) steal the cores the other tests need. Passive waiting took the float suite from 68 s to
@@ -13,13 +14,16 @@ SCENE ?= scenes/tumbler.toml
 OUT ?= runs/tumbler
 RUN_ARGS ?=
 
-.PHONY: setup setup-serial configure build run test test-serial test-float bench asan clean
+.PHONY: setup setup-serial setup-threads configure build run test test-serial test-float test-threads bench asan clean
 
 setup:
 	@scripts/setup.sh >/dev/null
 
 setup-serial:
 	@DEM_KOKKOS_BACKENDS=serial scripts/setup.sh >/dev/null
+
+setup-threads:
+	@DEM_KOKKOS_BACKENDS=threads scripts/setup.sh >/dev/null
 
 configure: setup
 	@cmake --preset $(PRESET) >/dev/null
@@ -53,6 +57,12 @@ test-float: setup
 	@cmake --preset float -DDEM_ENABLE_BENCH=OFF >/dev/null
 	@cmake --build --preset float --target dem dem_tests -j $(JOBS)
 	cd build/float && $(TEST_ENV) ctest --output-on-failure -j $(JOBS) -E '^science\.'
+
+# The whole suite on Kokkos::Threads (plus Serial, the bitwise reference): the third backend.
+test-threads: setup-threads
+	@cmake --preset threads -DDEM_ENABLE_BENCH=OFF >/dev/null
+	@cmake --build --preset threads -j $(JOBS)
+	cd build/threads && $(TEST_ENV) ctest --output-on-failure -j $(JOBS)
 
 clean:
 	rm -rf build

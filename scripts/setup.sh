@@ -4,8 +4,13 @@
 #   2. Kokkos with OpenMP + Serial, built from Debian's own trilinos source package,
 #      checksum-verified, installed to a cache prefix outside the tree and reused when present.
 # Usage: scripts/setup.sh            (prints the Kokkos prefix on its last line)
-# Env:   DEM_KOKKOS_BACKENDS  openmp (default: OpenMP + Serial) or serial (Serial only)
+# Env:   DEM_KOKKOS_BACKENDS  openmp (default: OpenMP + Serial), serial (Serial only) or
+#                             threads (C++ threads + Serial: the `threads` preset)
 #        DEM_KOKKOS_PREFIX    install prefix (default: $HOME/.cache/dem/kokkos-3.4.01-<backends>)
+#        DEM_KOKKOS_SOURCE    a Kokkos source tree (e.g. a kokkos/kokkos 4.x checkout) to build
+#                             instead of the trilinos tarball; the default prefix is then
+#                             $HOME/.cache/dem/kokkos-<version read from the tree>-<backends>
+#                             (see docs/backends.md, "Kokkos 4"); CI leaves it unset
 set -euo pipefail
 
 PKGS=(build-essential cmake ninja-build pkg-config dpkg-dev
@@ -31,8 +36,41 @@ BACKENDS="${DEM_KOKKOS_BACKENDS:-openmp}"
 case "$BACKENDS" in
   openmp) KOPTS=(-DKokkos_ENABLE_OPENMP=ON -DKokkos_ENABLE_SERIAL=ON); TAG=omp ;;
   serial) KOPTS=(-DKokkos_ENABLE_OPENMP=OFF -DKokkos_ENABLE_SERIAL=ON); TAG=serial ;;
-  *) echo "[setup] ERROR: DEM_KOKKOS_BACKENDS=$BACKENDS; allowed: openmp, serial" >&2; exit 2 ;;
+  threads) KOPTS=(-DKokkos_ENABLE_OPENMP=OFF -DKokkos_ENABLE_PTHREAD=ON -DKokkos_ENABLE_SERIAL=ON); TAG=threads ;;
+  *) echo "[setup] ERROR: DEM_KOKKOS_BACKENDS=$BACKENDS; allowed: openmp, serial, threads" >&2; exit 2 ;;
 esac
+if [ -n "${DEM_KOKKOS_SOURCE:-}" ]; then
+  KSRC="$DEM_KOKKOS_SOURCE"
+  kv() { sed -n "s/^ *set *( *Kokkos_VERSION_$1 \+\([0-9]\+\) *).*/\1/Ip" "$KSRC/CMakeLists.txt" | head -n 1; }
+  KMAJ=$(kv MAJOR 2>/dev/null || true); KMIN=$(kv MINOR 2>/dev/null || true); KPAT=$(kv PATCH 2>/dev/null || true)
+  [ -n "$KMAJ" ] && [ -n "$KMIN" ] && [ -n "$KPAT" ] || {
+    echo "[setup] ERROR: DEM_KOKKOS_SOURCE=$KSRC: no Kokkos_VERSION_MAJOR/MINOR/PATCH in its CMakeLists.txt" >&2; exit 1; }
+  KVER=$(printf '%d.%d.%02d' "$KMAJ" "$KMIN" "$KPAT")
+  # Kokkos 3.6 renamed Kokkos_ENABLE_PTHREAD to Kokkos_ENABLE_THREADS (4.x ignores the old name).
+  if [ "$BACKENDS" = threads ] && [ $((KMAJ * 10000 + KMIN * 100 + KPAT)) -ge 30600 ]; then
+    KOPTS=(-DKokkos_ENABLE_OPENMP=OFF -DKokkos_ENABLE_THREADS=ON -DKokkos_ENABLE_SERIAL=ON)
+  fi
+  PREFIX="${DEM_KOKKOS_PREFIX:-$CACHE/kokkos-$KVER-$TAG}"
+  if [ -f "$PREFIX/.dem-kokkos-ok" ]; then
+    echo "$PREFIX"
+    exit 0
+  fi
+  WORK="$CACHE/kokkos-build.$$"
+  rm -rf "$WORK"; mkdir -p "$WORK"
+  echo "[setup] building Kokkos $KVER ($BACKENDS) from $KSRC into $PREFIX" >&2
+  cmake -S "$KSRC" -B "$WORK/build" -G Ninja \
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$PREFIX" \
+    -DCMAKE_CXX_STANDARD=17 -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
+    "${KOPTS[@]}" \
+    -DKokkos_ENABLE_TESTS=OFF -DKokkos_ENABLE_EXAMPLES=OFF >&2
+  cmake --build "$WORK/build" -j"$(nproc)" >&2
+  cmake --install "$WORK/build" >&2
+  touch "$PREFIX/.dem-kokkos-ok"
+  rm -rf "$WORK"
+  echo "$PREFIX"
+  exit 0
+fi
+
 PREFIX="${DEM_KOKKOS_PREFIX:-$CACHE/kokkos-3.4.01-$TAG}"
 if [ -f "$PREFIX/.dem-kokkos-ok" ]; then
   echo "$PREFIX"

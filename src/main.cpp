@@ -1,5 +1,5 @@
 // The `dem` command line: `dem run SCENE.toml [--set key=value]... [--out DIR] [--force]
-// [--threads N] [--backend serial|openmp]`, `dem info`, `dem phase` and `dem mix`. CLI11 parses; errors go to stderr
+// [--threads N] [--backend serial|openmp|threads]`, `dem info`, `dem phase` and `dem mix`. CLI11 parses; errors go to stderr
 // with exit code 2 (bad input) or 1 (run failure).
 #include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   std::string scene_path, out_dir;
   std::vector<std::string> sets;
   int threads = 0;
-  std::string backend;  // default: openmp when compiled in, else serial
+  std::string backend;  // default: dem::defaultBackend()
   bool force = false, quiet = false;
   std::string resume;
   run->add_option("scene", scene_path, "scene TOML file")->check(CLI::ExistingFile);
@@ -103,8 +103,9 @@ int main(int argc, char** argv) {
                                  "run's length: run.duration, box.steps, tumbler.revolutions, ...)");
   run->add_option("--out", out_dir, "output directory (default: runs/<scene name>)");
   run->add_flag("--force", force, "write into an existing output directory");
-  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
-  run->add_option("--backend", backend, "Kokkos backend (default: openmp if compiled in, else serial)")->check(CLI::IsMember({"serial", "openmp"}));
+  run->add_option("--threads", threads, "OpenMP or Threads-backend threads (default: all cores)")->check(CLI::Range(1, 4096));
+  run->add_option("--backend", backend, "Kokkos backend (default: openmp if compiled in, else threads, else serial)")
+      ->check(CLI::IsMember({"serial", "openmp", "threads"}));
   run->add_flag("--quiet", quiet, "no progress lines");
 
   auto* info = app.add_subcommand("info", "print the Kokkos configuration and the compiled physics");
@@ -180,8 +181,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   dem::RunOptions opt;
-  if (backend.empty()) backend = dem::backendAvailable(dem::Backend::OpenMP) ? "openmp" : "serial";
-  opt.backend = backend == "serial" ? dem::Backend::Serial : dem::Backend::OpenMP;
+  if (backend.empty()) backend = dem::backendName(dem::defaultBackend());
+  opt.backend = backend == "serial" ? dem::Backend::Serial : backend == "threads" ? dem::Backend::Threads : dem::Backend::OpenMP;
   opt.force = force;
   opt.quiet = quiet;
   if (out_dir.empty()) {

@@ -14,11 +14,25 @@
 
 namespace dem {
 
-const char* backendName(Backend b) { return b == Backend::Serial ? "serial" : "openmp"; }
+const char* backendName(Backend b) {
+  return b == Backend::Serial ? "serial" : b == Backend::Threads ? "threads" : "openmp";
+}
+
+Backend defaultBackend() {
+  if (backendAvailable(Backend::OpenMP)) return Backend::OpenMP;
+  if (backendAvailable(Backend::Threads)) return Backend::Threads;
+  return Backend::Serial;
+}
 
 bool backendAvailable(Backend b) {
   if (b == Backend::Serial) {
 #if defined(KOKKOS_ENABLE_SERIAL) && !(defined(DEM_NO_SERIAL_DISPATCH) && defined(KOKKOS_ENABLE_OPENMP))
+    return true;
+#endif
+    return false;
+  }
+  if (b == Backend::Threads) {
+#if defined(KOKKOS_ENABLE_THREADS)
     return true;
 #endif
     return false;
@@ -34,6 +48,7 @@ std::string compiledPhysics() {
   os << "backends:";
   if (backendAvailable(Backend::Serial)) os << " serial";
   if (backendAvailable(Backend::OpenMP)) os << " openmp";
+  if (backendAvailable(Backend::Threads)) os << " threads";
 #if defined(KOKKOS_ENABLE_SERIAL) && defined(DEM_NO_SERIAL_DISPATCH) && defined(KOKKOS_ENABLE_OPENMP)
   os << " (serial: drivers not compiled, DEM_SERIAL_DISPATCH=OFF)";
 #endif
@@ -79,6 +94,7 @@ void runScene(const Scene& scene, const RunOptions& opt) {
   if (!opt.quiet)
     for (const std::string& note : su.notes) std::fprintf(stderr, "[dem] %s\n", note.c_str());
   if (opt.backend == Backend::Serial) runSerial(scene, su, opt);
+  else if (opt.backend == Backend::Threads) runThreads(scene, su, opt);
   else runOpenMP(scene, su, opt);
 }
 

@@ -9,7 +9,7 @@
 
 namespace dem {
 
-enum class Backend { Serial, OpenMP };
+enum class Backend { Serial, OpenMP, Threads };
 
 struct RunOptions {
   std::string out_dir;    ///< output directory
@@ -35,5 +35,7 @@ std::string compiledPhysics();
 /// Is this backend compiled into the Kokkos we link?
 bool backendAvailable(Backend b);
 const char* backendName(Backend b);
+/// OpenMP where compiled in, else Threads, else Serial (the CLI's default).
+Backend defaultBackend();
 
 }  // namespace dem

@@ -6,4 +6,5 @@
 namespace dem {
 void runSerial(const Scene& scene, const SceneSetup& su, const RunOptions& opt);
 void runOpenMP(const Scene& scene, const SceneSetup& su, const RunOptions& opt);
+void runThreads(const Scene& scene, const SceneSetup& su, const RunOptions& opt);
 }  // namespace dem

@@ -48,3 +48,11 @@ if(Python3_Interpreter_FOUND)
                    --runs ${CMAKE_CURRENT_BINARY_DIR}/heap_quick --out ${CMAKE_CURRENT_BINARY_DIR}/heap_quick/results)
   set_tests_properties(science.heap_repose_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 300)
 endif()
+
+# ParaView reads the XDMF output (issue 15): a 0.002-revolution tumbler rendered off screen by
+# tools/render_paraview.py under pvpython; the PNG must have the requested size and both species'
+# colours. Skipped (exit 77) when pvpython is not installed (Debian package python3-paraview).
+add_test(NAME paraview.render
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_render_test.sh $<TARGET_FILE:dem>
+                 ${CMAKE_CURRENT_BINARY_DIR}/paraview_render)
+set_tests_properties(paraview.render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "OMP_PROC_BIND=false")

@@ -27,7 +27,7 @@ std::string runOf(const std::string& scene, const std::vector<std::string>& sets
   dem::RunOptions opt;
   opt.out_dir = dir.string();
   opt.quiet = true;
-  opt.backend = dem::backendAvailable(dem::Backend::OpenMP) ? dem::Backend::OpenMP : dem::Backend::Serial;
+  opt.backend = dem::defaultBackend();
   dem::runScene(sc, opt);
   return dir.string();
 }

@@ -167,17 +167,25 @@ void expectBitwiseEqual(const dem::SnapshotRecord& a, const dem::SnapshotRecord&
   EXPECT_EQ(a.id, b.id) << what << ": particle order differs";
 }
 
-TEST(Cli, SerialAndOpenMPOneAndTwoThreadsAreBitwiseIdentical) {
-  // The reference: Serial, or OpenMP on one thread in a build without the Serial drivers.
+TEST(Cli, SerialAndTheParallelBackendOnOneAndTwoThreadsAreBitwiseIdentical) {
+  // The reference: Serial, or OpenMP on one thread in a build without the Serial drivers. The
+  // parallel backend: OpenMP, or Threads in the `threads` preset (each is checked where compiled).
   const auto ref = finalState(oneThread(), "bitwise_ref");
   // The run must actually have moved (so equality is not trivial).
   const auto initial = dem::readSnapshot(
       (fs::temp_directory_path() / ("dem_cli_" + std::to_string(::getpid())) / "bitwise_ref/particles.h5").string(), 0);
   ASSERT_NE(0, std::memcmp(ref.v.data(), initial.v.data(), ref.v.size() * sizeof(double)));
-  if (std::string(runDem("info").output).find("openmp") == std::string::npos) GTEST_SKIP() << "no OpenMP backend";
-  if (hasSerial()) expectBitwiseEqual(ref, finalState("--backend openmp --threads 1", "bitwise_omp1"), "serial vs openmp(1)");
-  expectBitwiseEqual(ref, finalState("--backend openmp --threads 2", "bitwise_omp2"),
-                     hasSerial() ? "serial vs openmp(2)" : "openmp(1) vs openmp(2)");
+  const std::string info = runDem("info").output;
+  const std::string backends = info.substr(0, info.find('\n', info.find("backends:")));
+  int checked = 0;
+  for (const std::string par : {"openmp", "threads"}) {
+    if (backends.find(" " + par) == std::string::npos) continue;
+    ++checked;
+    if (hasSerial()) expectBitwiseEqual(ref, finalState("--backend " + par + " --threads 1", "bitwise_" + par + "1"), "serial vs " + par + "(1)");
+    expectBitwiseEqual(ref, finalState("--backend " + par + " --threads 2", "bitwise_" + par + "2"),
+                       (hasSerial() ? "serial vs " : par + "(1) vs ") + par + "(2)");
+  }
+  if (checked == 0) GTEST_SKIP() << "no parallel backend (a Serial-only build)";
 }
 
 TEST(Cli, BadSceneIsRefusedWithFileKeyAndExitCode2) {

@@ -133,7 +133,7 @@ TEST_P(EveryCombination, RunsAShortSceneOrIsRefusedWithItsReason) {
       opt.out_dir = dir + "/" + std::to_string(mask) + "_" + t.name;
       opt.force = true;
       opt.quiet = true;
-      opt.backend = backendAvailable(Backend::OpenMP) ? Backend::OpenMP : Backend::Serial;  // a Serial-only build
+      opt.backend = defaultBackend();  // Serial in a Serial-only build
       ASSERT_NO_THROW(runScene(sc, opt));
       std::ifstream in(opt.out_dir + "/summary.json");
       const auto j = nlohmann::json::parse(in);

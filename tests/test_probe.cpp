@@ -53,7 +53,7 @@ ProbeRun runProbe(const std::string& toml, const std::string& name, const std::v
   dem::RunOptions opt;
   opt.out_dir = tmpDir(name);
   opt.quiet = true;
-  opt.backend = dem::backendAvailable(dem::Backend::OpenMP) ? dem::Backend::OpenMP : dem::Backend::Serial;
+  opt.backend = dem::defaultBackend();
   dem::runScene(sc, opt);
   ProbeRun r;
   r.dir = opt.out_dir;
@@ -529,7 +529,7 @@ TEST(Probe, APathTooFastForTheLawsResolutionIsRefusedBeforeAnyOutput) {
   dem::RunOptions opt;
   opt.out_dir = tmpDir("too_fast");
   opt.quiet = true;
-  opt.backend = dem::backendAvailable(dem::Backend::OpenMP) ? dem::Backend::OpenMP : dem::Backend::Serial;
+  opt.backend = dem::defaultBackend();
   const std::string msg = dem::test::errorOf([&] { dem::runScene(sc, opt); });
   expectAll(msg, {"fast.toml", "key 'probe.approach_speed'", "value 1 m/s", "probe.max_overlap 1e-06 m / 200",
                   "quasi-static", "probe.approach_speed <= "});

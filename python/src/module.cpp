@@ -174,9 +174,9 @@ PYBIND11_MODULE(_dem, m) {
            std::to_string(KOKKOS_VERSION % 100) + "\n" + dem::compiledPhysics();
   });
   m.def("backends", [] {
-    std::vector<std::string> b;
-    for (dem::Backend k : {dem::Backend::OpenMP, dem::Backend::Serial})
-      if (dem::backendAvailable(k)) b.push_back(dem::backendName(k));
+    std::vector<std::string> b{dem::backendName(dem::defaultBackend())};  // the default first
+    for (dem::Backend k : {dem::Backend::OpenMP, dem::Backend::Threads, dem::Backend::Serial})
+      if (dem::backendAvailable(k) && k != dem::defaultBackend()) b.push_back(dem::backendName(k));
     return b;
   });
   m.def("shutdown", [] {
@@ -192,9 +192,11 @@ PYBIND11_MODULE(_dem, m) {
              o.out_dir = out;
              o.force = force;
              o.quiet = quiet;
-             if (backend != "serial" && backend != "openmp")
-               throw dem::SceneError("backend '" + backend + "': allowed: serial, openmp");
-             o.backend = backend == "serial" ? dem::Backend::Serial : dem::Backend::OpenMP;
+             if (backend != "serial" && backend != "openmp" && backend != "threads")
+               throw dem::SceneError("backend '" + backend + "': allowed: serial, openmp, threads");
+             o.backend = backend == "serial"    ? dem::Backend::Serial
+                         : backend == "threads" ? dem::Backend::Threads
+                                                : dem::Backend::OpenMP;
              if (!dem::backendAvailable(o.backend))
                throw dem::SceneError("backend '" + backend + "' is not compiled into this build; available:\n" +
                                      dem::compiledPhysics());

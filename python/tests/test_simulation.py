@@ -153,7 +153,7 @@ def test_errors_are_the_cli_messages(cli, tmp_path):
         dem.Simulation(box(), out_dir=out, threads=1)
     r = cli("run", scene_path("box_bed_example.toml"), "--out", out, "--quiet", check=False)
     assert r.returncode != 0 and r.stderr.strip() == "dem: error: " + str(e.value)
-    with pytest.raises(dem.SceneError, match="allowed: serial, openmp"):
+    with pytest.raises(dem.SceneError, match="allowed: serial, openmp, threads"):
         dem.Simulation(box(), out_dir=tmp_path / "x", backend="cuda")
 
 
