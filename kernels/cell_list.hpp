@@ -169,7 +169,7 @@ struct CellList {
                          KOKKOS_LAMBDA(const index_t i) {
                            const index_t c = self.cellOf(x(i, 0), x(i, 1), x(i, 2));
                            cof(i) = c;
-                           Kokkos::atomic_increment(&count(c));
+                           Kokkos::atomic_add(&count(c), index_t(1));
                          });
     Kokkos::parallel_scan("dem::CellList::build::scan", Range(0, nc + 1),
                           KOKKOS_LAMBDA(const index_t c, index_t& upd, const bool final) {

@@ -201,7 +201,7 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                            index_t b = a;
                            for (; b > u0 && second(b - 1) > v; --b) second(b) = second(b - 1);
                            second(b) = v;
-                           Kokkos::atomic_increment(&troff(v));  // an integer count: order-free
+                           Kokkos::atomic_add(&troff(v), index_t(1));  // an integer count: order-free
                          }
                        });
   // Next build: room for the longest row seen (bounded, so that a few huge particles among many

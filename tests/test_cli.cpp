@@ -19,6 +19,8 @@
 #include <sstream>
 #include <string>
 
+#include <Kokkos_Core.hpp>
+
 #include "checkpoint.hpp"
 #include "io/lammps_data.hpp"
 #include "model/model_space.hpp"
@@ -71,7 +73,10 @@ const std::string kScenes = std::string(DEM_SOURCE_DIR) + "/scenes/";
 TEST(Cli, InfoListsBackendsAndPhysics) {
   const Result r = runDem("info");
   ASSERT_EQ(r.rc, 0) << r.output;
-  EXPECT_NE(r.output.find("Kokkos 3."), std::string::npos) << r.output;
+  // The Kokkos this build links: 3.4.1 in CI, 4.x from a source tree (docs/backends.md).
+  const std::string kokkos = "Kokkos " + std::to_string(KOKKOS_VERSION / 10000) + "." +
+                             std::to_string(KOKKOS_VERSION / 100 % 100) + "." + std::to_string(KOKKOS_VERSION % 100);
+  EXPECT_NE(r.output.find(kokkos + "\n"), std::string::npos) << r.output;
   // Serial is in every build: as a backend, or (DEM_SERIAL_DISPATCH=OFF) named as left out.
   EXPECT_NE(r.output.find("serial"), std::string::npos);
   // The model space, from the registry: every law by its name, and the count of combinations that run.
