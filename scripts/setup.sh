@@ -39,6 +39,20 @@ case "$BACKENDS" in
   threads) KOPTS=(-DKokkos_ENABLE_OPENMP=OFF -DKokkos_ENABLE_PTHREAD=ON -DKokkos_ENABLE_SERIAL=ON); TAG=threads ;;
   *) echo "[setup] ERROR: DEM_KOKKOS_BACKENDS=$BACKENDS; allowed: openmp, serial, threads" >&2; exit 2 ;;
 esac
+# Configure, build and install the Kokkos source tree $1 into $PREFIX with $KOPTS (work dir $WORK,
+# removed afterwards); the marker file says the prefix is complete.
+build_kokkos() {
+  cmake -S "$1" -B "$WORK/build" -G Ninja \
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$PREFIX" \
+    -DCMAKE_CXX_STANDARD=17 -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
+    "${KOPTS[@]}" \
+    -DKokkos_ENABLE_TESTS=OFF -DKokkos_ENABLE_EXAMPLES=OFF >&2
+  cmake --build "$WORK/build" -j"$(nproc)" >&2
+  cmake --install "$WORK/build" >&2
+  touch "$PREFIX/.dem-kokkos-ok"
+  rm -rf "$WORK"
+}
+
 if [ -n "${DEM_KOKKOS_SOURCE:-}" ]; then
   KSRC="$DEM_KOKKOS_SOURCE"
   kv() { sed -n "s/^ *set *( *Kokkos_VERSION_$1 \+\([0-9]\+\) *).*/\1/Ip" "$KSRC/CMakeLists.txt" | head -n 1; }
@@ -58,15 +72,7 @@ if [ -n "${DEM_KOKKOS_SOURCE:-}" ]; then
   WORK="$CACHE/kokkos-build.$$"
   rm -rf "$WORK"; mkdir -p "$WORK"
   echo "[setup] building Kokkos $KVER ($BACKENDS) from $KSRC into $PREFIX" >&2
-  cmake -S "$KSRC" -B "$WORK/build" -G Ninja \
-    -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$PREFIX" \
-    -DCMAKE_CXX_STANDARD=17 -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
-    "${KOPTS[@]}" \
-    -DKokkos_ENABLE_TESTS=OFF -DKokkos_ENABLE_EXAMPLES=OFF >&2
-  cmake --build "$WORK/build" -j"$(nproc)" >&2
-  cmake --install "$WORK/build" >&2
-  touch "$PREFIX/.dem-kokkos-ok"
-  rm -rf "$WORK"
+  build_kokkos "$KSRC"
   echo "$PREFIX"
   exit 0
 fi
@@ -104,13 +110,5 @@ KSRC=$(find "$WORK" -maxdepth 3 -type d -path '*/packages/kokkos' | head -n 1)
 [ -n "$KSRC" ] || { echo "[setup] ERROR: packages/kokkos not found in $TARBALL" >&2; exit 1; }
 
 echo "[setup] building Kokkos ($BACKENDS) into $PREFIX" >&2
-cmake -S "$KSRC" -B "$WORK/build" -G Ninja \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$PREFIX" \
-  -DCMAKE_CXX_STANDARD=17 -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
-  "${KOPTS[@]}" \
-  -DKokkos_ENABLE_TESTS=OFF -DKokkos_ENABLE_EXAMPLES=OFF >&2
-cmake --build "$WORK/build" -j"$(nproc)" >&2
-cmake --install "$WORK/build" >&2
-touch "$PREFIX/.dem-kokkos-ok"
-rm -rf "$WORK"
+build_kokkos "$KSRC"
 echo "$PREFIX"
