@@ -19,20 +19,6 @@
 
 namespace {
 
-void initKokkos(int threads) {
-  // Unpinned threads: this engine runs on shared machines; Kokkos warns when this is unset.
-  setenv("OMP_PROC_BIND", "false", /*overwrite=*/0);
-#if KOKKOS_VERSION >= 30700
-  Kokkos::InitializationSettings s;
-  if (threads > 0) s.set_num_threads(threads);
-  Kokkos::initialize(s);
-#else
-  Kokkos::InitArguments a;
-  if (threads > 0) a.num_threads = threads;
-  Kokkos::initialize(a);
-#endif
-}
-
 /// `dem phase`: the dimensionless analysis of a scene (table or JSON) and/or a phase-diagram PNG.
 int phaseCommand(const std::string& scene_path, const std::vector<std::string>& sets, double shear, double lambda2,
                  bool json, const std::string& diagram, const std::string& kind, double alpha) {
@@ -141,7 +127,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   if (info->parsed()) {
-    initKokkos(1);
+    dem::initKokkos(1);
     std::cout << "dem " << "0.1.0" << "\nKokkos " << KOKKOS_VERSION / 10000 << "." << KOKKOS_VERSION / 100 % 100
               << "." << KOKKOS_VERSION % 100 << "\n"
               << dem::compiledPhysics();
@@ -197,7 +183,7 @@ int main(int argc, char** argv) {
               << dem::compiledPhysics();
     return 2;
   }
-  initKokkos(opt.backend == dem::Backend::Serial ? 1 : threads);
+  dem::initKokkos(opt.backend == dem::Backend::Serial ? 1 : threads);
   int rc = 0;
   dem::installStopHandlers();
   try {

@@ -5,6 +5,7 @@
 
 #include <Kokkos_Core.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "dispatch.hpp"
@@ -16,6 +17,19 @@ namespace dem {
 
 const char* backendName(Backend b) {
   return b == Backend::Serial ? "serial" : b == Backend::Threads ? "threads" : "openmp";
+}
+
+void initKokkos(int threads) {
+  setenv("OMP_PROC_BIND", "false", /*overwrite=*/0);  // Kokkos warns when it is unset
+#if KOKKOS_VERSION >= 30700
+  Kokkos::InitializationSettings s;
+  if (threads > 0) s.set_num_threads(threads);
+  Kokkos::initialize(s);
+#else
+  Kokkos::InitArguments a;
+  if (threads > 0) a.num_threads = threads;
+  Kokkos::initialize(a);
+#endif
 }
 
 Backend defaultBackend() {

@@ -38,4 +38,8 @@ const char* backendName(Backend b);
 /// OpenMP where compiled in, else Threads, else Serial (the CLI's default).
 Backend defaultBackend();
 
+/// Kokkos::initialize with `threads` host threads (0: Kokkos' default) and unpinned threads
+/// (OMP_PROC_BIND=false unless set: the engine runs on shared machines). The CLI and the Python module.
+void initKokkos(int threads);
+
 }  // namespace dem

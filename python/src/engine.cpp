@@ -5,7 +5,6 @@
 #include <Kokkos_Core.hpp>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 
 namespace py = pybind11;
@@ -20,18 +19,6 @@ std::mutex g_engine_mutex;
 Engine* g_engine = nullptr;
 bool g_shut_down = false;
 
-void initKokkos(int threads) {
-  setenv("OMP_PROC_BIND", "false", /*overwrite=*/0);  // as the CLI: unpinned threads on shared machines
-#if KOKKOS_VERSION >= 30700
-  Kokkos::InitializationSettings s;
-  if (threads > 0) s.set_num_threads(threads);
-  Kokkos::initialize(s);
-#else
-  Kokkos::InitArguments a;
-  if (threads > 0) a.num_threads = threads;
-  Kokkos::initialize(a);
-#endif
-}
 }  // namespace
 
 Engine& Engine::get(int threads) {
@@ -76,7 +63,7 @@ Engine::Engine(int threads) : threads_(threads) { thread_ = std::thread([this] {
 
 void Engine::main() {
   try {
-    initKokkos(threads_);
+    dem::initKokkos(threads_);
   } catch (...) {
     init_error_ = std::current_exception();
   }
