@@ -58,11 +58,13 @@ test-float: setup
 	@cmake --build --preset float --target dem dem_tests -j $(JOBS)
 	cd build/float && $(TEST_ENV) ctest --output-on-failure -j $(JOBS) -E '^science\.'
 
-# The whole suite on Kokkos::Threads (plus Serial, the bitwise reference): the third backend.
+# The suite on Kokkos::Threads (plus Serial, the bitwise reference): the third backend. The studies'
+# smoke tests (science.*: Python scripts driving the CLI, ~80 s of the suite's wall time) run in the
+# OpenMP and Serial suites; here the physics, behaviour, CLI and Python tests (CI time, issue 15).
 test-threads: setup-threads
 	@cmake --preset threads -DDEM_ENABLE_BENCH=OFF >/dev/null
 	@cmake --build --preset threads -j $(JOBS)
-	cd build/threads && $(TEST_ENV) ctest --output-on-failure -j $(JOBS)
+	cd build/threads && $(TEST_ENV) ctest --output-on-failure -j $(JOBS) -E '^science\.'
 
 clean:
 	rm -rf build

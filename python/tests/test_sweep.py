@@ -10,8 +10,9 @@ from conftest import scene_path
 
 def test_a_grid_runs_every_case_and_records_it(tmp_path):
     grid = {"tumbler.rpm": [20.0, 40.0], "tumbler.revolutions": [0.001, 1.0]}
-    # The 1-revolution cases cannot end in 20 s: they time out (killed) while the others finish.
-    m = dem.sweep(scene_path("tumbler.toml"), grid, out_dir=tmp_path / "s", workers=2, timeout=20)
+    # The 1-revolution cases cannot end in 10 s (~75 s of stepping): they time out (killed) while the
+    # others (~2 s each) finish.
+    m = dem.sweep(scene_path("tumbler.toml"), grid, out_dir=tmp_path / "s", workers=2, timeout=10)
     assert [c["parameters"] for c in m] == [{"tumbler.rpm": 20.0, "tumbler.revolutions": 0.001},
                                             {"tumbler.rpm": 20.0, "tumbler.revolutions": 1.0},
                                             {"tumbler.rpm": 40.0, "tumbler.revolutions": 0.001},
