@@ -25,6 +25,7 @@ atexit.register(_dem.shutdown)
 __all__ = ["Scene", "Simulation", "phase", "sweep", "io", "SceneError", "GuardError", "compiled"]
 
 
+
 def compiled():
     """The Kokkos version, backends and compiled physics (as `dem info`)."""
     return _dem.compiled()
@@ -191,7 +192,7 @@ class Simulation:
         return self._s.contacts()
 
     def summary(self):
-        """summary.json of the finished run as a dict (KeyError-free: raises when not finished)."""
+        """summary.json of the finished run as a dict; RuntimeError before the run has ended."""
         path = os.path.join(self.out_dir, "summary.json")
         if not self.finished:
             raise RuntimeError("dem: the run has not finished; summary.json is written at its end")
