@@ -25,7 +25,6 @@ atexit.register(_dem.shutdown)
 __all__ = ["Scene", "Simulation", "phase", "sweep", "io", "SceneError", "GuardError", "compiled"]
 
 
-
 def compiled():
     """The Kokkos version, backends and compiled physics (as `dem info`)."""
     return _dem.compiled()
