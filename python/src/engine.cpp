@@ -363,9 +363,5 @@ double Session::dt() {
   std::lock_guard<std::mutex> lk(eng_.m);
   return dt_;
 }
-std::string Session::closedBecause() {
-  std::lock_guard<std::mutex> lk(eng_.m);
-  return closed_because_;
-}
 
 }  // namespace dempy

@@ -94,7 +94,6 @@ class Session final : public dem::StepHook {
   bool hasView();  ///< kinds without a hook (impact, probe) never pause: no state to read
   const dem::Scene& scene() const { return scene_; }
   const dem::RunOptions& options() const { return opt_; }
-  std::string closedBecause();
 
   void atStep(const dem::StepView& view, bool finished) override;
 
