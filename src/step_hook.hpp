@@ -33,7 +33,6 @@ class StepView {
   virtual double time() const = 0;
   virtual long step() const = 0;
   virtual double dt() const = 0;
-  virtual long particleCount() const = 0;
   virtual ParticleArrays particles() const = 0;
   virtual ContactArrays contacts() const = 0;
 };

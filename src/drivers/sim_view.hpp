@@ -17,7 +17,6 @@ class SimView final : public StepView {
   double time() const override { return sim_.time(); }
   long step() const override { return sim_.stepCount(); }
   double dt() const override { return sim_.dt(); }
-  long particleCount() const override { return long(sim_.particles().n); }
 
   ParticleArrays particles() const override {
     Kokkos::fence();
