@@ -75,6 +75,19 @@ if(DEM_PRECISION STREQUAL "float")
   target_compile_definitions(dem_core PUBLIC DEM_SINGLE_PRECISION)
 endif()
 target_compile_definitions(dem_core PUBLIC DEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The accuracy study's table (bench/accuracy/stationary_study.py writes it), compiled into the binary
+# so that every summary.json says what its accuracy settings were measured to cost
+# (src/analysis/accuracy_report.hpp). Rewritten only when the JSON changes; a change re-runs CMake.
+set(DEM_ACCURACY_TABLE ${CMAKE_SOURCE_DIR}/docs/accuracy/stationary/expected_error.json)
+if(EXISTS ${DEM_ACCURACY_TABLE})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DEM_ACCURACY_TABLE})
+  file(READ ${DEM_ACCURACY_TABLE} DEM_ACCURACY_JSON)
+else()
+  set(DEM_ACCURACY_JSON "{}")
+endif()
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/accuracy_table.inc
+     CONTENT "R\"dem_json(@DEM_ACCURACY_JSON@)dem_json\"\n" @ONLY)
+target_include_directories(dem_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 if(NOT DEM_SERIAL_DISPATCH)
   target_compile_definitions(dem_core PUBLIC DEM_NO_SERIAL_DISPATCH)
 endif()

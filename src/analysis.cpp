@@ -101,7 +101,10 @@ FreeSurface freeSurface(const std::vector<double>& x, const std::vector<double>&
     if (nbins < 3) return false;
     std::vector<double> bx(nbins), by(nbins, -1e300);
     for (std::size_t p = 0; p < x.size(); ++p) {
-      if (x[p] * x[p] + y[p] * y[p] > R * R) continue;
+      // Not a surface candidate: outside the drum, or in the layer on its wall (centre within 1.5
+      // largest diameters of it), where cohesive beads coat the wall and ride round with it.
+      const double r2 = x[p] * x[p] + y[p] * y[p], wall_layer = R - 1.5 * d_max;
+      if (r2 > R * R || (wall_layer > 0 && r2 > wall_layer * wall_layer)) continue;
       const int k = int(std::floor((x[p] - start) / w * nbins));
       if (k < 0 || k >= nbins || y[p] + radius[p] <= by[k]) continue;
       by[k] = y[p] + radius[p];

@@ -92,7 +92,9 @@ inline double sphereInertia(double mass, double radius) { return 0.4 * mass * ra
 //
 // Method: (1) surface extent [x_lo, x_hi] = the x-range of the particles inside the drum;
 // (2) ~15 vertical bins across the middle 60 % of it (bin width >= one largest diameter, at least
-// 3 bins); in each bin the particle with the highest top y + r gives the point (x, y + r);
+// 3 bins); in each bin the particle with the highest top y + r gives the point (x, y + r), among
+// the particles more than 1.5 largest diameters from the drum wall (a wet bed coats the wall with
+// beads that ride over the top of the drum: they are not its surface);
 // (3) least-squares line through those points; (4) bins whose residual exceeds two largest
 // diameters (saltating particles) are dropped and the line refitted; (5) the extent is replaced by
 // the chord where the line meets the drum wall (for beds above half full the widest level is not

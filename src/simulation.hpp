@@ -18,6 +18,7 @@
 #include "dem/rolling_set.hpp"
 #include "effect_history.hpp"
 #include "lid_body.hpp"
+#include "phase_clock.hpp"
 #include "liquid_films.hpp"
 #include "dem/contact_list.hpp"
 #include "dem/domain.hpp"
@@ -153,14 +154,17 @@ class Simulation {
   /// Advance one velocity-Verlet step.
   void step() {
     const bool rec = record_walls_ || has_bodies_;
+    clock_.start();
     if (has_bodies_) {
       lid_.halfKick(prm_.dt, time_, walls_);
       kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/true);
     } else {
       kickDrift<Exec>(p_, real(prm_.dt));
     }
-    if (det_.needsRebuild(p_, dom_)) rebuild(false);
     advanceWalls();
+    clock_.lap(exec_, Phase::Integrate);
+    if (det_.needsRebuild(p_, dom_)) rebuild(false);
+    clock_.lap(exec_, Phase::Detection);
     computeForces(rec);
     if (has_bodies_) {
       lid_.update(p_, wall_load_, walls_, prm_.gravity, time_ + prm_.dt);
@@ -172,8 +176,14 @@ class Simulation {
     time_ += prm_.dt;
     ++step_;
     if (rec) loads_step_ = step_;
+    clock_.lap(exec_, Phase::Integrate);
     checkGuards();
+    clock_.lap(exec_, Phase::Guards);
+    clock_.stop();
   }
+
+  /// Seconds per phase of this process's steps (src/phase_clock.hpp).
+  const PhaseClock& phases() const { return clock_; }
 
   /// Record the wall loads in the force pass of the following steps (until called with false);
   /// a step without it pays one uniform branch per wall contact.
@@ -423,9 +433,12 @@ class Simulation {
     slot_forces_.resize(cl_.n_slots);
     const EffectPasses<mem> fx{coh_, coh_h_.pairs(), coh_h_.walls(), roll_, roll_h_.pairs(), roll_h_.walls()};
     pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_, fx);
+    clock_.lap(exec_, Phase::PairPass);
     gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt), wall_hist_,
                        wall_load_, record_walls, fx);
+    clock_.lap(exec_, Phase::Gather);
     liquid_.exchange(p_, cl_, coh_h_);
+    clock_.lap(exec_, Phase::Liquid);
   }
 
   /// Host copy of row i of a View (one particle or slot), for messages.
@@ -495,6 +508,7 @@ class Simulation {
   void rebuild(bool force_reorder) {
     wrapPositions();
     det_.buildCells(p_, dom_);
+    clock_.lap(exec_, Phase::Detection);
     const bool reorder = force_reorder || (prm_.reorder_every > 0 && rebuilds_ % prm_.reorder_every == 0);
     if (reorder) {
       reo_.reorder(det_.cells, p_);
@@ -503,7 +517,9 @@ class Simulation {
       roll_h_.reordered(reo_.perm, p_.n);
       liquid_.reordered(reo_.perm, p_.n);
     }
+    clock_.lap(exec_, Phase::Remap);
     det_.detect(p_, dom_);
+    clock_.lap(exec_, Phase::Detection);
     if constexpr (Model::has_history) {
       if (rebuilds_ == 0) {
         hist_ = HistoryStore<History, mem>("dem::History::pairs", det_.list().n_slots);
@@ -516,6 +532,7 @@ class Simulation {
     roll_h_.detected(det_, rebuilds_ == 0, inv_);
     cl_ = det_.list();
     ++rebuilds_;
+    clock_.lap(exec_, Phase::Remap);
   }
 
   void wrapPositions() {
@@ -554,6 +571,8 @@ class Simulation {
   double time_ = 0;
   long step_ = 0;
   long rebuilds_ = 0;
+  Exec exec_;
+  PhaseClock clock_;
 };
 
 }  // namespace dem

@@ -47,6 +47,14 @@ if(Python3_Interpreter_FOUND)
                    --dem $<TARGET_FILE:dem> --figure $<TARGET_FILE:dem_figure>
                    --runs ${CMAKE_CURRENT_BINARY_DIR}/heap_quick --out ${CMAKE_CURRENT_BINARY_DIR}/heap_quick/results)
   set_tests_properties(science.heap_repose_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 300)
+  # The stationary accuracy study in quick mode (bench/accuracy/stationary_study.py, issue 14): a 3 cm
+  # drum, 2 seeds, one setting per knob, a few hundredths of a revolution; fails when a run fails or
+  # a table row, the README table or a picture is missing. A smoke test, not the study.
+  add_test(NAME science.accuracy_stationary_quick
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/accuracy/stationary_study.py --quick --fresh
+                   --dem $<TARGET_FILE:dem> --dem-float ${CMAKE_BINARY_DIR}/no-float-build
+                   --runs ${CMAKE_CURRENT_BINARY_DIR}/accuracy_quick)
+  set_tests_properties(science.accuracy_stationary_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 600)
 endif()
 
 # ParaView reads the XDMF output (issue 15): a 0.002-revolution tumbler rendered off screen by

@@ -293,4 +293,19 @@ TEST(Analysis, AngleOfReposeRecoversTilt) {
   EXPECT_NEAR(dem::dynamicAngleOfRepose(b.x, b.y, b.r, R), 30.0, 1.0);
 }
 
+TEST(Analysis, AngleOfReposeIgnoresBeadsCoatingTheWall) {
+  // A wet bed coats the drum with beads that ride over its top (two layers on the wall from 10 to
+  // 170 deg): they are the highest beads of every bin, yet not the bed's surface.
+  const double R = 0.05, d = 1e-3;
+  for (double angle : {30.0, -20.0}) {
+    Synthetic b = tiltedBed(R, d, angle, 0.0);
+    const std::size_t bed = b.x.size();
+    for (double rho : {R - 0.5 * d, R - 1.4 * d})
+      for (double phi = 10; phi <= 170; phi += 0.5)
+        b.x.push_back(rho * std::cos(phi * kPi / 180)), b.y.push_back(rho * std::sin(phi * kPi / 180)), b.r.push_back(0.5 * d);
+    ASSERT_GT(b.x.size(), bed + 500);
+    EXPECT_NEAR(dem::dynamicAngleOfRepose(b.x, b.y, b.r, R), angle, 1.0) << angle;
+  }
+}
+
 }  // namespace t_insertion_analysis

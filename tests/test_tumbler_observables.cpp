@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/accuracy_report.hpp"
 #include "analysis/flow.hpp"
 #include "dem/laws/mindlin.hpp"
 #include "dem/laws/thornton.hpp"
@@ -371,6 +372,30 @@ TEST(TumblerObservables, DriverWritesTheObservablesAndStopsAtTheCapOrWhenStation
   }
   EXPECT_GT(t.rows.back()[col[4]], 0.0);  // (the first rows may have none: the inserted bed starts with gaps)
   EXPECT_EQ(a["final_drum_torque_Nm"].get<double>(), t.rows.back()[col[0]]);
+  // The accuracy settings it ran with (issue 14; the answers themselves: test_accuracy_report.cpp).
+  ASSERT_TRUE(a.contains("accuracy"));
+  EXPECT_DOUBLE_EQ(a["accuracy"]["settings"]["dt_fraction"].get<double>(), 0.25);
+  EXPECT_EQ(a["accuracy"]["settings"]["normal"], "thornton");
+  if (!dem::accuracyTable().empty()) {
+    EXPECT_EQ(a["accuracy"]["expected_error"]["dt_fraction"]["status"], "default");
+  }
+  // Where the stepping time went (issue 18): every phase present and non-negative; the phases lie
+  // inside the timed steps, so they sum to no more than the loop's time, and to most of it (the
+  // rest is the step timer's own fence and call).
+  const auto& tm = a["timing"];
+  ASSERT_TRUE(tm.contains("phases"));
+  double sum = 0;
+  for (const char* ph : {"integrate", "detection", "remap", "pair_pass", "gather", "liquid", "guards"}) {
+    ASSERT_TRUE(tm["phases"].contains(ph)) << ph;
+    EXPECT_GE(tm["phases"][ph]["seconds"].get<double>(), 0.0) << ph;
+    sum += tm["phases"][ph]["seconds"].get<double>();
+  }
+  EXPECT_GT(tm["phases"]["pair_pass"]["seconds"].get<double>(), 0.0);
+  EXPECT_GT(tm["phases"]["detection"]["seconds"].get<double>(), 0.0);
+  EXPECT_NEAR(tm["phases_total_seconds"].get<double>(), sum, 1e-9 * (1 + sum));
+  EXPECT_LE(sum, tm["loop_seconds"].get<double>());
+  EXPECT_GE(sum, 0.5 * tm["loop_seconds"].get<double>());
+  EXPECT_GE(tm["outside_steps_seconds"].get<double>(), 0.0);
 
   // Until stationary, capped at 0.03 rev: checks at 0.01 rev and at the cap (every 1/2 revolution
   // otherwise); whichever stops it, the summary says so and the revolutions agree.

@@ -49,7 +49,9 @@ ROLL = {"species.0.rolling_friction": "0.1", "species.1.rolling_friction": "0.1"
 SETTINGS = [
     ("default", "default", "dry", {}, "double"),
     ("dt_fraction", "0.1", "dry", {"run.dt_fraction": "0.1"}, "double"),
-    ("dt_fraction", "0.4", "dry", {"run.dt_fraction": "0.4"}, "double"),
+    # 0.4 is refused by the engine: at max_impact_speed 0.5 m/s it resolves a small-small collision in
+    # 8.1 steps (< 10); the largest it accepts is 0.325.
+    ("dt_fraction", "0.32", "dry", {"run.dt_fraction": "0.32"}, "double"),
     ("skin", "0.02", "dry", {"run.skin": "0.02"}, "double"),
     ("skin", "0.2", "dry", {"run.skin": "0.2"}, "double"),
     ("reorder_every", "0", "dry", {"run.reorder_every": "0"}, "double"),
@@ -69,7 +71,7 @@ SETTINGS = [
 # The order the full study runs them in (the question a newcomer asks first: the time step).
 PRIORITY = ["default", "dt_fraction", "precision", "normal", "tangential", "rolling", "skin", "reorder_every",
             "table_points", "min_gap"]
-QUICK_SKIP = {("dt_fraction", "0.4"), ("skin", "0.2"), ("reorder_every", "200"), ("tangential", "none"),
+QUICK_SKIP = {("dt_fraction", "0.32"), ("skin", "0.2"), ("reorder_every", "200"), ("tangential", "none"),
               ("rolling", "epsd"), ("table_points", "256"), ("min_gap", "1e-2")}
 
 
@@ -239,6 +241,7 @@ def main():
     ap.add_argument("--no-impacts", action="store_true", help="skip the impact closed-form rows")
     ap.add_argument("--readme", default=None, help="README whose table to rewrite (full mode: README.md; 'none')")
     ap.add_argument("--no-cost", action="store_true", help="skip the separate cost pass")
+    ap.add_argument("--cost-only", action="store_true", help="only the cost pass (and the impacts), no window runs")
     ap.add_argument("--cost-rev", type=float, default=0.2, help="revolutions of each cost-pass run")
     a = ap.parse_args()
     a.seeds = a.seeds or (2 if a.quick else 3)
@@ -255,7 +258,8 @@ def main():
         time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "quick" if a.quick else "full", a.seeds, st.spinup,
         st.transient, st.window, a.jobs, os.getloadavg()[0]), flush=True)
     if not a.analyse_only:
-        st.go()
+        if not a.cost_only:
+            st.go()
         if not a.no_cost:
             st.cost_pass()
         if not a.no_impacts:

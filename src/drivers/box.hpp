@@ -82,10 +82,12 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["final_kinetic_energy"] = ke.total();
   j["wall_seconds"] = wall;
   j["timing"] = timingJson(loop.timer(), hs.n(), int(Exec().concurrency()), backendName(opt.backend));
+  addPhaseTimes(j["timing"], sim, loop.timer(), wall);
   hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"final_data", "final.data"}};
   addLiquidJson(j, sim, su.init);
+  j["accuracy"] = accuracyReport(scene, su.timestep.fraction);  // what these settings cost (issue 14)
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] box done: %ld steps in %.3g s of stepping (%.3g particle-steps/s, %.3g ns per particle-step); outputs in %s/\n",

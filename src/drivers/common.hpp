@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "analysis.hpp"
+#include "analysis/accuracy_report.hpp"
 #include "analysis/mixing.hpp"
 #include "analysis/phase.hpp"
 #include "analysis/profile.hpp"
@@ -117,6 +118,20 @@ inline nlohmann::json timingJson(const StepTimer& t, index_t n, int threads, con
           {"ns_per_particle_step", ps > 0 ? 1e9 * t.seconds() / ps : 0.0},
           {"threads", threads},
           {"backend", backend}};
+}
+
+/// summary.json "timing.phases": seconds and share of the stepping per phase (src/phase_clock.hpp),
+/// and "outside_steps_seconds": the run's wall time not spent in steps (set-up, analysis, output).
+template <class Sim>
+void addPhaseTimes(nlohmann::json& timing, const Sim& sim, const StepTimer& t, double run_wall) {
+  const PhaseClock& c = sim.phases();
+  nlohmann::json ph = nlohmann::json::object();
+  for (int k = 0; k < PhaseClock::count; ++k)
+    ph[PhaseClock::name(k)] = {{"seconds", c.seconds(k)}, {"share", t.seconds() > 0 ? c.seconds(k) / t.seconds() : 0.0},
+                               {"ns_per_step", t.steps() > 0 ? 1e9 * c.seconds(k) / double(t.steps()) : 0.0}};
+  timing["phases"] = ph;
+  timing["phases_total_seconds"] = c.total();
+  timing["outside_steps_seconds"] = run_wall - t.seconds();
 }
 
 /// summary.json "liquid", with conserved liquid only: where the liquid is at the end (films, pair

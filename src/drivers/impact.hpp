@@ -241,6 +241,7 @@ void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) 
   hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"final_data", "final.data"}};
   if (curve.size() >= 4) j["files"]["force_overlap_plot"] = "force_overlap.png";
+  j["accuracy"] = accuracyReport(scene, su.timestep.fraction);  // what these settings cost (issue 14)
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet) {
     if (captured)

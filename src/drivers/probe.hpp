@@ -189,6 +189,7 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["files"] = {{"csv", "probe.csv"}, {"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"},
                 {"tables", "particles.h5:/probe"}, {"final_data", "final.data"}};
   for (const std::string& fig : figures) j["files"][fig.substr(0, fig.find('.')) + "_plot"] = fig;
+  j["accuracy"] = accuracyReport(scene, su.timestep.fraction);  // what these settings cost (issue 14)
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet) {
     auto txt = [](const std::optional<double>& v) {

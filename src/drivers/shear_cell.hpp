@@ -299,11 +299,13 @@ void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& op
   j["final_bed_kinetic_energy"] = bedKinetic();
   j["wall_seconds"] = wall;
   j["timing"] = timingJson(loop.timer(), hs.n(), int(Exec().concurrency()), backendName(opt.backend));
+  addPhaseTimes(j["timing"], sim, loop.timer(), wall);
   hs.writeData(opt.out_dir + "/final.data", su, int(es.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"profiles", "profiles.csv"}, {"profile_mean", "profile_mean.csv"}, {"image", "side.png"}, {"profiles_plot", "profiles.png"},
                 {"segregation_plot", "segregation.png"}, {"final_data", "final.data"}};
   addLiquidJson(j, sim, su.init);
+  j["accuracy"] = accuracyReport(scene, su.timestep.fraction);  // what these settings cost (issue 14)
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] shear cell done in %.1f s: lid %.4g -> %.4g mm, IS %.3f; outputs in %s/\n", wall,

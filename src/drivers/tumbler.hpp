@@ -246,11 +246,13 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
   j["wall_seconds"] = wall;
   j["particle_steps_per_second"] = double(hs.n()) * double(sim.stepCount()) / std::max(wall, 1e-9);
   j["timing"] = timingJson(loop.timer(), hs.n(), int(Exec().concurrency()), backendName(opt.backend));
+  addPhaseTimes(j["timing"], sim, loop.timer(), wall);
   hs.writeData(opt.out_dir + "/final.data", su, int(scene.species.size()), finalTitle(scene, sim.stepCount(), sim.time()));
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"image", "drum.png"}, {"segregation_plot", "segregation.png"}, {"final_data", "final.data"},
                 {"radial_profile", "radial_profile.csv"}, {"radial_profile_plot", "radial_profile.png"}};
   addLiquidJson(j, sim, su.init);
+  j["accuracy"] = accuracyReport(scene, su.timestep.fraction);  // what these settings cost (issue 14)
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)
     std::fprintf(stderr, "[dem] done in %.1f s (%.3g particle-steps/s): IS %.3f -> %.3f; outputs in %s/\n", wall,
