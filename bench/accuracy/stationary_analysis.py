@@ -36,6 +36,10 @@ STATS = [
     ("ke_uJ", "kinetic_energy", "kinetic energy", "uJ", 1e6),
 ]
 BLOCKS = 3
+# The most accurate setting of a knob that has an order (a finer step, a finer table, a smaller
+# regularisation gap): the defaults are also compared with it. Skin and reorder interval change
+# rounding only; the laws and the precision are compared with the default.
+REFERENCE = {"dt_fraction": "0.1", "table_points": "256", "min_gap": "1e-4"}
 R_CORE = 4.8e-3  # m: two large diameters of scenes/tumbler.toml (2.4 mm beads); its profile bins are 2.4 mm
 # Two-sided 95 % Student t quantiles by degrees of freedom.
 T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262, 10: 2.228,
@@ -186,7 +190,17 @@ def analyse(runs, out, settings, seeds, meta):
             ci = t95(n - 1) * sd(d) / math.sqrt(n) if n > 1 else float("nan")
             noise = t95(n - 1) * sd(m_def) * math.sqrt(2.0 / n) if n > 1 else float("nan")
             sig = math.isfinite(ci) and abs(eff) > ci
-            rows.append({"knob": knob, "setting": label, "bed": bed, "precision": prec, "statistic": key, "name": name,
+            # Against the knob's most accurate setting (REFERENCE), where it has one, paired the same way.
+            ref = per.get("%s_%s_%s" % (bed, knob, REFERENCE[knob]), {}) if knob in REFERENCE else {}
+            cr = sorted(set(common) & set(ref))
+            if len(cr) > 1 and label != REFERENCE.get(knob):
+                dr = [mine[k]["stats"][key][0] - ref[k]["stats"][key][0] for k in cr]
+                eff_r, ci_r = statistics.mean(dr), t95(len(cr) - 1) * sd(dr) / math.sqrt(len(cr))
+            else:
+                eff_r, ci_r = (0.0 if label == REFERENCE.get(knob) else float("nan")), float("nan")
+            sig_r = math.isfinite(ci_r) and abs(eff_r) > ci_r
+            rows.append({"reference": REFERENCE.get(knob, ""), "effect_vs_reference": eff_r, "ci95_vs_reference": ci_r,
+                         "significant_vs_reference": int(sig_r),"knob": knob, "setting": label, "bed": bed, "precision": prec, "statistic": key, "name": name,
                          "unit": unit, "default_mean": statistics.mean(m_def), "setting_mean": statistics.mean(m_set),
                          "effect": eff if knob != "default" else 0.0, "effect_ci95": ci if knob != "default" else noise,
                          "noise_band95": noise, "significant": int(sig) if knob != "default" else 0,
@@ -203,7 +217,8 @@ def analyse(runs, out, settings, seeds, meta):
                                     "unit": unit, "significant": bool(sig) if knob != "default" else False}
     fields = ["knob", "setting", "bed", "precision", "statistic", "name", "unit", "default_mean", "setting_mean",
               "effect", "effect_ci95", "noise_band95", "significant", "cost_ratio", "cost_ratio_min", "cost_ratio_max",
-              "cpu_s_per_rev", "cost_source", "seeds", "window_rev", "overrides"]
+              "cpu_s_per_rev", "cost_source", "reference", "effect_vs_reference", "ci95_vs_reference",
+              "significant_vs_reference", "seeds", "window_rev", "overrides"]
     with open(os.path.join(out, "stationary.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
@@ -229,8 +244,16 @@ def analyse(runs, out, settings, seeds, meta):
                    "impacts": [{k: r[k] for k in ("knob", "setting", "scene", "metric", "error", "cost_ratio")} for r in impacts]},
                   f, indent=1, sort_keys=True)
     write_table(rows, res, impacts, meta, os.path.join(out, "table.md"))
+    cpu = wall = 0.0
+    for dirpath, _, files in os.walk(runs):  # what the study cost: every run's cost.json
+        if "cost.json" in files:
+            with open(os.path.join(dirpath, "cost.json")) as f:
+                c = json.load(f)
+            cpu += c["cpu_s"]
+            wall += c["wall_s"]
     with open(os.path.join(out, "meta.json"), "w") as f:
-        json.dump(dict(meta, settings_analysed=done, runs=sum(len(v) for v in per.values())), f, indent=1)
+        json.dump(dict(meta, settings_analysed=done, runs=sum(len(v) for v in per.values()),
+                       total_cpu_s_of_timed_runs=round(cpu), total_wall_s_of_timed_runs=round(wall)), f, indent=1)
     try:
         import stationary_plots
         stationary_plots.draw(rows, impacts, per, settings, out)
@@ -304,8 +327,10 @@ def write_table(rows, res, impacts, meta, path):
         lines.append("| " + " | ".join(cells) + " |")
     note = ("Effects are setting minus default, paired by seed, with 95 %% intervals over %d seeds of %.3g revolutions "
             "(after %.3g dropped); **bold** where the interval excludes zero. The default rows give the mean ± the noise "
-            "band (what two default ensembles differ by). Cost: CPU time per revolution against the default."
-            % (meta["seeds"], meta["window_rev"], meta["transient_rev"]))
+            "band (what two default ensembles differ by). Cost: CPU time per revolution against the default. Where a knob "
+            "has a most accurate setting (%s), the default's own error is minus that row's effect."
+            % (meta["seeds"], meta["window_rev"], meta["transient_rev"],
+               ", ".join("%s %s" % kv for kv in REFERENCE.items())))
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n\n" + note + "\n")
 

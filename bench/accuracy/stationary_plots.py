@@ -44,10 +44,22 @@ def group(rows):
 def recommended(knob, sets):
     if knob in LAW_KNOBS:
         return DEFAULT_LABEL.get(knob)
-    # Quiet on every headline statistic, and cheaper on every seed (a saving inside the cost's own
-    # spread is not one).
-    quiet = [s for s, st in sets.items() if all(not st[k]["significant"] for k, _ in HEADLINE if k in st)
-             and (s == DEFAULT_LABEL.get(knob) or st["angle_deg"]["cost_ratio_max"] < 1.0)]
+    dflt = DEFAULT_LABEL.get(knob)
+    ref = next((st["angle_deg"]["reference"] for s, st in sets.items() if s != dflt and st["angle_deg"].get("reference")), "")
+
+    def quiet(s, st):
+        if ref:  # a knob with a most accurate setting: quiet against it
+            if s == ref:
+                return True
+            if s == dflt:  # the default against the reference: the reference row's effect
+                r = sets.get(ref)
+                return r is not None and all(not r[k]["significant"] for k, _ in HEADLINE if k in r)
+            return all(not st[k]["significant_vs_reference"] for k, _ in HEADLINE if k in st)
+        return s == dflt or all(not st[k]["significant"] for k, _ in HEADLINE if k in st)
+
+    # Quiet on every headline statistic, and (unless it is the default or the reference) cheaper
+    # than the default on every round (a saving inside the cost's own spread is not one).
+    quiet = [s for s, st in sets.items() if quiet(s, st) and (s in (dflt, ref) or st["angle_deg"]["cost_ratio_max"] < 1.0)]
     if not quiet:
         return DEFAULT_LABEL.get(knob)
     return min(quiet, key=lambda s: sets[s]["angle_deg"]["cost_ratio"] if s != DEFAULT_LABEL.get(knob) else 1.0)
