@@ -137,6 +137,18 @@ def pass_costs(runs, sid):
     return out
 
 
+def pass_revs(runs, sid):
+    d = os.path.join(runs, "cost", sid)
+    out = []
+    for name in sorted(os.listdir(d)) if os.path.isdir(d) else []:
+        try:
+            with open(os.path.join(d, name, "summary.json")) as f:
+                out.append(json.load(f)["revolutions"])
+        except (OSError, ValueError, KeyError):
+            continue
+    return out
+
+
 def sd(v):
     """Sample standard deviation; NaN with fewer than two values or any non-finite one."""
     if len(v) < 2 or not all(math.isfinite(x) for x in v):
@@ -224,6 +236,9 @@ def analyse(runs, out, settings, seeds, meta):
         w.writeheader()
         for r in rows:
             w.writerow({k: (fmt(v, 6) if isinstance(v, float) else v) for k, v in r.items()})
+    cost_revs = sorted({round(v, 4) for st, sid in settings for v in pass_revs(runs, sid)})
+    if cost_revs:  # what the cost pass actually ran (an --analyse-only call does not know)
+        meta = dict(meta, cost_rev=cost_revs[0] if len(cost_revs) == 1 else cost_revs)
     res = resolution(per, seeds, meta)
     with open(os.path.join(out, "resolution.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(res[0].keys()) if res else ["bed"])
@@ -245,15 +260,20 @@ def analyse(runs, out, settings, seeds, meta):
                   f, indent=1, sort_keys=True)
     write_table(rows, res, impacts, meta, os.path.join(out, "table.md"))
     cpu = wall = 0.0
+    binaries = {}  # binary -> the settings (and passes) it ran
     for dirpath, _, files in os.walk(runs):  # what the study cost: every run's cost.json
         if "cost.json" in files:
             with open(os.path.join(dirpath, "cost.json")) as f:
                 c = json.load(f)
             cpu += c["cpu_s"]
             wall += c["wall_s"]
+            b = os.path.relpath(c["command"][0], ROOT) if c["command"][0].startswith(ROOT) else c["command"][0]
+            kind = os.path.relpath(dirpath, runs).split(os.sep)[0]
+            binaries.setdefault(b, set()).add("cost pass" if kind == "cost" else "spin-up" if kind == "spinup" else kind)
     with open(os.path.join(out, "meta.json"), "w") as f:
         json.dump(dict(meta, settings_analysed=done, runs=sum(len(v) for v in per.values()),
-                       total_cpu_s_of_timed_runs=round(cpu), total_wall_s_of_timed_runs=round(wall)), f, indent=1)
+                       total_cpu_s_of_timed_runs=round(cpu), total_wall_s_of_timed_runs=round(wall),
+                       binaries={b: sorted(v) for b, v in binaries.items()}), f, indent=1)
     try:
         import stationary_plots
         stationary_plots.draw(rows, impacts, per, settings, out)
