@@ -82,7 +82,8 @@ set(DEM_ACCURACY_TABLE ${CMAKE_SOURCE_DIR}/docs/accuracy/stationary/expected_err
 if(EXISTS ${DEM_ACCURACY_TABLE})
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DEM_ACCURACY_TABLE})
   file(READ ${DEM_ACCURACY_TABLE} DEM_ACCURACY_JSON)
-else()
+else()  # re-run CMake when the study first writes it (the folder's time stamp changes)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/docs/accuracy)
   set(DEM_ACCURACY_JSON "{}")
 endif()
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/generated/accuracy_table.inc
