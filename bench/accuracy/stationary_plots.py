@@ -8,8 +8,10 @@
 - savings.png: for every non-default setting, the cost saved against the error added (the largest
   effect over the headline statistics in units of its noise band); below 1 the effect is in the noise.
 The recommended setting of a numerical knob is the cheapest whose intervals all include zero on
-the headline statistics (the default when none is); of a law knob (normal, tangential, rolling:
-a physics choice, not a numerical one) it is the default.
+the headline statistics (the default when none is). Where the knob has a most accurate setting
+(dt_fraction, table_points, min_gap), against that setting, walking from it towards cheaper ones
+and stopping at the first that differs. Of a law knob (normal, tangential, rolling: a physics
+choice, not a numerical one) it is the default.
 """
 import math
 import os
@@ -23,6 +25,8 @@ from matplotlib.ticker import FixedFormatter, FixedLocator, NullLocator  # noqa:
 HEADLINE = [("angle_deg", "angle [deg]"), ("layer_mm", "layer [mm]"), ("u_surface_mm_s", "u_surface [mm/s]"),
             ("is", "IS"), ("core_small", "core small fraction")]
 LAW_KNOBS = {"normal", "tangential", "rolling"}
+# From the most accurate setting to the cheapest, for the knobs with a reference.
+ACCURACY_ORDER = {"dt_fraction": float, "table_points": lambda s: -float(s), "min_gap": float}
 DEFAULT_LABEL = {"dt_fraction": "0.25", "skin": "0.05", "reorder_every": "20", "normal": "thornton",
                  "tangential": "mindlin", "rolling": "none", "precision": "double", "table_points": "64", "min_gap": "1e-3"}
 
@@ -57,12 +61,20 @@ def recommended(knob, sets):
             return all(not st[k]["significant_vs_reference"] for k, _ in HEADLINE if k in st)
         return s == dflt or all(not st[k]["significant"] for k, _ in HEADLINE if k in st)
 
-    # Quiet on every headline statistic, and (unless it is the default or the reference) cheaper
-    # than the default on every round (a saving inside the cost's own spread is not one).
-    quiet = [s for s, st in sets.items() if quiet(s, st) and (s in (dflt, ref) or st["angle_deg"]["cost_ratio_max"] < 1.0)]
-    if not quiet:
+    if ref:  # walk from the reference towards cheaper settings; stop at the first that differs
+        # from it: a setting coarser than one that already differs is not taken on a wide interval
+        ok = []
+        for s in sorted(sets, key=ACCURACY_ORDER[knob]):
+            if not quiet(s, sets[s]):
+                break
+            ok.append(s)
+        return ok[-1] if ok else ref
+    # Quiet on every headline statistic, and (unless it is the default) cheaper than the default on
+    # every round (a saving inside the cost's own spread is not one).
+    ok = [s for s, st in sets.items() if quiet(s, st) and (s == dflt or st["angle_deg"]["cost_ratio_max"] < 1.0)]
+    if not ok:
         return DEFAULT_LABEL.get(knob)
-    return min(quiet, key=lambda s: sets[s]["angle_deg"]["cost_ratio"] if s != DEFAULT_LABEL.get(knob) else 1.0)
+    return min(ok, key=lambda s: sets[s]["angle_deg"]["cost_ratio"] if s != DEFAULT_LABEL.get(knob) else 1.0)
 
 
 def cost(knob, s, st):
