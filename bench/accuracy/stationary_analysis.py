@@ -40,6 +40,9 @@ BLOCKS = 3
 # regularisation gap): the defaults are also compared with it. Skin and reorder interval change
 # rounding only; the laws and the precision are compared with the default.
 REFERENCE = {"dt_fraction": "0.1", "table_points": "256", "min_gap": "1e-4"}
+# Each knob's default as the study labels it (scenes/tumbler.toml and scenes/tumbler_wet.toml).
+DEFAULTS = {"dt_fraction": "0.25", "skin": "0.05", "reorder_every": "20", "normal": "thornton",
+            "tangential": "mindlin", "rolling": "none", "precision": "double", "table_points": "64", "min_gap": "1e-3"}
 R_CORE = 4.8e-3  # m: two large diameters of scenes/tumbler.toml (2.4 mm beads); its profile bins are 2.4 mm
 # Two-sided 95 % Student t quantiles by degrees of freedom.
 T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262, 10: 2.228,
@@ -122,31 +125,24 @@ def run_stats(run_dir, transient):
             "particles": summ["particles"]}
 
 
-def pass_costs(runs, sid):
-    """{round: CPU seconds per revolution} of a setting's cost-pass runs (runs/cost/SID/rN)."""
+def pass_runs(runs, sid):
+    """{round: (CPU seconds, revolutions)} of a setting's cost-pass runs (runs/cost/SID/rN)."""
     out = {}
     d = os.path.join(runs, "cost", sid)
     for name in sorted(os.listdir(d)) if os.path.isdir(d) else []:
         try:
             with open(os.path.join(d, name, "cost.json")) as f:
-                c = json.load(f)
+                cpu = json.load(f)["cpu_s"]
             with open(os.path.join(d, name, "summary.json")) as f:
-                out[int(name[1:])] = c["cpu_s"] / json.load(f)["revolutions"]
+                out[int(name[1:])] = (cpu, json.load(f)["revolutions"])
         except (OSError, ValueError, KeyError):
             continue
     return out
 
 
-def pass_revs(runs, sid):
-    d = os.path.join(runs, "cost", sid)
-    out = []
-    for name in sorted(os.listdir(d)) if os.path.isdir(d) else []:
-        try:
-            with open(os.path.join(d, name, "summary.json")) as f:
-                out.append(json.load(f)["revolutions"])
-        except (OSError, ValueError, KeyError):
-            continue
-    return out
+def pass_costs(runs, sid):
+    """{round: CPU seconds per revolution} of a setting's cost-pass runs."""
+    return {r: cpu / rev for r, (cpu, rev) in pass_runs(runs, sid).items()}
 
 
 def sd(v):
@@ -236,7 +232,7 @@ def analyse(runs, out, settings, seeds, meta):
         w.writeheader()
         for r in rows:
             w.writerow({k: (fmt(v, 6) if isinstance(v, float) else v) for k, v in r.items()})
-    cost_revs = sorted({round(v, 4) for st, sid in settings for v in pass_revs(runs, sid)})
+    cost_revs = sorted({round(v, 4) for st, sid in settings for _, v in pass_runs(runs, sid).values()})
     if cost_revs:  # what the cost pass actually ran (an --analyse-only call does not know)
         meta = dict(meta, cost_rev=cost_revs[0] if len(cost_revs) == 1 else cost_revs)
     res = resolution(per, seeds, meta)
@@ -250,11 +246,9 @@ def analyse(runs, out, settings, seeds, meta):
     if os.path.exists(ip):
         with open(ip) as f:
             impacts = list(csv.DictReader(f))
-    defaults = {"dt_fraction": "0.25", "skin": "0.05", "reorder_every": "20", "normal": "thornton",
-                "tangential": "mindlin", "rolling": "none", "precision": "double", "table_points": "64", "min_gap": "1e-3"}
     with open(os.path.join(out, "expected_error.json"), "w") as f:
         json.dump({"measured_on": {"dry": "scenes/tumbler.toml", "wet": "scenes/tumbler_wet.toml"},
-                   "defaults": defaults, "study": meta, "statistics": {k: {"name": n, "unit": u} for k, _, n, u, _ in STATS},
+                   "defaults": DEFAULTS, "study": meta, "statistics": {k: {"name": n, "unit": u} for k, _, n, u, _ in STATS},
                    "knobs": expected,
                    "impacts": [{k: r[k] for k in ("knob", "setting", "scene", "metric", "error", "cost_ratio")} for r in impacts]},
                   f, indent=1, sort_keys=True)
@@ -326,8 +320,6 @@ def write_table(rows, res, impacts, meta, path):
         by.setdefault((r["bed"], r["knob"], r["setting"]), {})[r["statistic"]] = r
     lines = ["| knob | setting (default) | cost | angle [deg] | layer [mm] | u_surface [mm/s] | IS | core small fraction |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    defaults = {"dt_fraction": "0.25", "skin": "0.05", "reorder_every": "20", "normal": "thornton",
-                "tangential": "mindlin", "rolling": "none", "precision": "double", "table_points": "64", "min_gap": "1e-3"}
     for (bed, knob, setting), st in by.items():
         if knob == "default":
             cells = ["**%s bed, default** (%d seeds)" % (bed, st["angle_deg"]["seeds"]), "", "%.3g s/rev" % st["angle_deg"]["cpu_s_per_rev"]]
@@ -336,7 +328,7 @@ def write_table(rows, res, impacts, meta, path):
                 cells.append("%s ± %s" % (fmt(r["default_mean"]), fmt(r["noise_band95"], 2)) if r else "")
         else:
             c = st["angle_deg"]["cost_ratio"]
-            cells = [knob, "%s (%s)" % (setting, defaults.get(knob, "")), "%+.0f %%" % (100 * (c - 1))]
+            cells = [knob, "%s (%s)" % (setting, DEFAULTS.get(knob, "")), "%+.0f %%" % (100 * (c - 1))]
             for k in keys:
                 r = st.get(k)
                 if r is None:

@@ -22,13 +22,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import FixedFormatter, FixedLocator, NullLocator  # noqa: E402
 
+from stationary_analysis import DEFAULTS  # noqa: E402
+
 HEADLINE = [("angle_deg", "angle [deg]"), ("layer_mm", "layer [mm]"), ("u_surface_mm_s", "u_surface [mm/s]"),
             ("is", "IS"), ("core_small", "core small fraction")]
 LAW_KNOBS = {"normal", "tangential", "rolling"}
 # From the most accurate setting to the cheapest, for the knobs with a reference.
 ACCURACY_ORDER = {"dt_fraction": float, "table_points": lambda s: -float(s), "min_gap": float}
-DEFAULT_LABEL = {"dt_fraction": "0.25", "skin": "0.05", "reorder_every": "20", "normal": "thornton",
-                 "tangential": "mindlin", "rolling": "none", "precision": "double", "table_points": "64", "min_gap": "1e-3"}
 
 
 def group(rows):
@@ -41,14 +41,14 @@ def group(rows):
             by.setdefault((r["bed"], r["knob"]), {}).setdefault(r["setting"], {})[r["statistic"]] = r
     for (bed, knob), sets in by.items():
         if bed in defaults:
-            sets[DEFAULT_LABEL.get(knob, "default")] = defaults[bed]
+            sets[DEFAULTS.get(knob, "default")] = defaults[bed]
     return by
 
 
 def recommended(knob, sets):
     if knob in LAW_KNOBS:
-        return DEFAULT_LABEL.get(knob)
-    dflt = DEFAULT_LABEL.get(knob)
+        return DEFAULTS.get(knob)
+    dflt = DEFAULTS.get(knob)
     ref = next((st["angle_deg"]["reference"] for s, st in sets.items() if s != dflt and st["angle_deg"].get("reference")), "")
 
     def quiet(s, st):
@@ -73,12 +73,12 @@ def recommended(knob, sets):
     # every round (a saving inside the cost's own spread is not one).
     ok = [s for s, st in sets.items() if quiet(s, st) and (s == dflt or st["angle_deg"]["cost_ratio_max"] < 1.0)]
     if not ok:
-        return DEFAULT_LABEL.get(knob)
-    return min(ok, key=lambda s: sets[s]["angle_deg"]["cost_ratio"] if s != DEFAULT_LABEL.get(knob) else 1.0)
+        return DEFAULTS.get(knob)
+    return min(ok, key=lambda s: sets[s]["angle_deg"]["cost_ratio"] if s != DEFAULTS.get(knob) else 1.0)
 
 
 def cost(knob, s, st):
-    return 1.0 if s == DEFAULT_LABEL.get(knob) else st["angle_deg"]["cost_ratio"]
+    return 1.0 if s == DEFAULTS.get(knob) else st["angle_deg"]["cost_ratio"]
 
 
 def draw_row(axes, bed, knob, sets, first_row=True):
@@ -86,7 +86,7 @@ def draw_row(axes, bed, knob, sets, first_row=True):
     xs = [cost(knob, s, st) for s, st in sets.items()]
     lo, hi = min(xs + [1.0]) / 1.3, max(xs + [1.0]) * 1.3
     for ax, (key, label) in zip(axes, HEADLINE):
-        dflt = sets.get(DEFAULT_LABEL.get(knob), {}).get(key)
+        dflt = sets.get(DEFAULTS.get(knob), {}).get(key)
         band = dflt["noise_band95"] if dflt else float("nan")
         if math.isfinite(band):
             ax.axhspan(-band, band, color="0.85", zorder=0, lw=0)
@@ -96,7 +96,7 @@ def draw_row(axes, bed, knob, sets, first_row=True):
             if r is None:
                 continue
             x = cost(knob, s, st)
-            is_def = s == DEFAULT_LABEL.get(knob)
+            is_def = s == DEFAULTS.get(knob)
             y = 0.0 if is_def else r["effect"]
             e = 0.0 if is_def else r["effect_ci95"]
             col = "tab:red" if (not is_def and r["significant"]) else "tab:blue"
@@ -143,7 +143,7 @@ def draw(rows, impacts, per, settings, out):
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for (bed, knob), sets in sorted(by.items()):
         for s, st in sets.items():
-            if s == DEFAULT_LABEL.get(knob):
+            if s == DEFAULTS.get(knob):
                 continue
             ratios = [abs(st[k]["effect"]) / st[k]["noise_band95"] for k, _ in HEADLINE
                       if k in st and st[k]["noise_band95"] and math.isfinite(st[k]["noise_band95"])]
