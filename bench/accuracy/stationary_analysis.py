@@ -140,11 +140,6 @@ def pass_runs(runs, sid):
     return out
 
 
-def pass_costs(runs, sid):
-    """{round: CPU seconds per revolution} of a setting's cost-pass runs."""
-    return {r: cpu / rev for r, (cpu, rev) in pass_runs(runs, sid).items()}
-
-
 def sd(v):
     """Sample standard deviation; NaN with fewer than two values or any non-finite one."""
     if len(v) < 2 or not all(math.isfinite(x) for x in v):
@@ -157,10 +152,47 @@ def fmt(x, digits=3):
     return "" if x is None or (isinstance(x, float) and not math.isfinite(x)) else "%.*g" % (digits, x)
 
 
+# The study's memory across machines (`out`/runs.json, committed with the results): every run's
+# statistics, the cost pass's CPU and every cost.json, so that the run directories (runs/, not
+# committed, gone on a fresh machine) are needed only for runs not yet stored. "carried" holds the
+# rows of an earlier machine whose per-seed values were never stored (the dry bed of December 2026):
+# they are written again as they were, never recomputed.
+STORE = "runs.json"
+NUMERIC = ("default_mean", "setting_mean", "effect", "effect_ci95", "noise_band95", "cost_ratio", "cost_ratio_min",
+           "cost_ratio_max", "cpu_s_per_rev", "effect_vs_reference", "ci95_vs_reference")
+
+
+def load_store(out):
+    path = os.path.join(out, STORE)
+    if not os.path.exists(path):
+        return {"runs": {}, "cost_pass": {}, "cost_files": {}, "carried": {}}
+    with open(path) as f:
+        st = json.load(f)
+    for k in ("runs", "cost_pass", "cost_files", "carried"):
+        st.setdefault(k, {})
+    for v in st["runs"].values():  # JSON made the tuples lists and the profile's radii strings
+        v["stats"] = {k: (w, b) for k, (w, b) in v["stats"].items()}
+        v["window"] = tuple(v["window"])
+        v["profile"] = {float(r): c for r, c in v["profile"].items()}
+    return st
+
+
+def typed_row(r):
+    """A stationary.csv row read back (strings) with its numbers as numbers ('' is NaN)."""
+    r = dict(r)
+    for k in NUMERIC:
+        r[k] = float(r[k]) if r.get(k, "") != "" else float("nan")
+    for k in ("significant", "significant_vs_reference", "seeds"):
+        r[k] = int(r[k]) if r.get(k, "") != "" else 0
+    return r
+
+
 def analyse(runs, out, settings, seeds, meta):
-    """Reads every complete run, writes stationary.csv, resolution.csv, expected_error.json,
-    table.md and the pictures into `out`; returns the number of settings analysed."""
+    """Reads every complete run (from its directory, else from the store), writes stationary.csv,
+    resolution.csv, expected_error.json, table.md, the pictures and the store into `out`; returns the
+    number of settings analysed."""
     os.makedirs(out, exist_ok=True)
+    store = load_store(out)
     transient = meta["transient_rev"]
     per = {}  # setting id -> {seed: run stats}
     for st, sid in settings:
@@ -168,9 +200,20 @@ def analyse(runs, out, settings, seeds, meta):
             d = os.path.join(runs, sid, "s%d" % k)
             if os.path.exists(os.path.join(d, "summary.json")) and os.path.exists(os.path.join(d, "cost.json")):
                 try:
-                    per.setdefault(sid, {})[k] = run_stats(d, transient)
+                    per.setdefault(sid, {})[k] = store["runs"]["%s/s%d" % (sid, k)] = run_stats(d, transient)
                 except (ValueError, KeyError, ZeroDivisionError) as e:
                     print("  skipped %s: %s" % (d, e), file=sys.stderr)
+            elif "%s/s%d" % (sid, k) in store["runs"]:
+                per.setdefault(sid, {})[k] = store["runs"]["%s/s%d" % (sid, k)]
+    passes = {}  # setting id -> {round: (CPU s, revolutions)}
+    for st, sid in settings:
+        stored = {int(r): tuple(v) for r, v in store["cost_pass"].get(sid, {}).items()}
+        passes[sid] = {**stored, **pass_runs(runs, sid)}
+        if passes[sid]:
+            store["cost_pass"][sid] = {str(r): list(v) for r, v in sorted(passes[sid].items())}
+    carried = {}
+    for r in store["carried"].get("rows", []):
+        carried.setdefault((r["knob"], r["setting"], r["bed"]), []).append(typed_row(r))
     rows, expected, done = [], {}, 0
     for st, sid in settings:
         knob, label, bed, over, prec = st
@@ -178,10 +221,19 @@ def analyse(runs, out, settings, seeds, meta):
         mine = per.get(sid, {})
         common = sorted(set(base) & set(mine))
         if not common:
+            for r in carried.get((knob, label, bed), []):
+                rows.append(r)
+                e = expected.setdefault(knob, {}).setdefault(bed if knob == "default" else label, {
+                    "bed": bed, "cost_ratio": round(r["cost_ratio"], 4), "seeds": r["seeds"], "statistics": {}})
+                e["statistics"][r["statistic"]] = {"effect": float(fmt(r["effect"], 4) or "nan"),
+                                                   "ci95": float(fmt(r["effect_ci95"], 4) or "nan"),
+                                                   "unit": r["unit"], "significant": bool(r["significant"])}
+            done += 1 if (knob, label, bed) in carried else 0
             continue
         done += 1
         n = len(common)
-        pc_mine, pc_base = pass_costs(runs, sid), pass_costs(runs, "%s_default" % bed)
+        pc_mine = {r: cpu / rev for r, (cpu, rev) in passes[sid].items()}
+        pc_base = {r: cpu / rev for r, (cpu, rev) in passes.get("%s_default" % bed, {}).items()}
         rounds = sorted(set(pc_mine) & set(pc_base))
         if rounds:  # the cost pass: paired by round (interleaved, one run at a time)
             cost_spread = [pc_mine[r] / pc_base[r] for r in rounds]
@@ -232,10 +284,13 @@ def analyse(runs, out, settings, seeds, meta):
         w.writeheader()
         for r in rows:
             w.writerow({k: (fmt(v, 6) if isinstance(v, float) else v) for k, v in r.items()})
-    cost_revs = sorted({round(v, 4) for st, sid in settings for _, v in pass_runs(runs, sid).values()})
+    cost_revs = sorted({round(v, 4) for st, sid in settings for _, v in passes[sid].values()})
     if cost_revs:  # what the cost pass actually ran (an --analyse-only call does not know)
         meta = dict(meta, cost_rev=cost_revs[0] if len(cost_revs) == 1 else cost_revs)
     res = resolution(per, seeds, meta)
+    res_beds = {r["bed"] for r in res}
+    res = sorted(res + [r for r in store["carried"].get("resolution", []) if r["bed"] not in res_beds],
+                 key=lambda r: r["bed"] != "dry")
     with open(os.path.join(out, "resolution.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(res[0].keys()) if res else ["bed"])
         w.writeheader()
@@ -253,21 +308,28 @@ def analyse(runs, out, settings, seeds, meta):
                    "impacts": [{k: r[k] for k in ("knob", "setting", "scene", "metric", "error", "cost_ratio")} for r in impacts]},
                   f, indent=1, sort_keys=True)
     write_table(rows, res, impacts, meta, os.path.join(out, "table.md"))
-    cpu = wall = 0.0
-    binaries = {}  # binary -> the settings (and passes) it ran
     for dirpath, _, files in os.walk(runs):  # what the study cost: every run's cost.json
         if "cost.json" in files:
             with open(os.path.join(dirpath, "cost.json")) as f:
                 c = json.load(f)
-            cpu += c["cpu_s"]
-            wall += c["wall_s"]
             b = os.path.relpath(c["command"][0], ROOT) if c["command"][0].startswith(ROOT) else c["command"][0]
-            kind = os.path.relpath(dirpath, runs).split(os.sep)[0]
-            binaries.setdefault(b, set()).add("cost pass" if kind == "cost" else "spin-up" if kind == "spinup" else kind)
+            store["cost_files"][os.path.relpath(dirpath, runs)] = {"cpu_s": c["cpu_s"], "wall_s": c["wall_s"], "binary": b}
+    old = store["carried"].get("meta", {})
+    cpu, wall = old.get("total_cpu_s_of_timed_runs", 0.0), old.get("total_wall_s_of_timed_runs", 0.0)
+    binaries = {b: set(v) for b, v in old.get("binaries", {}).items()}  # binary -> the settings (and passes) it ran
+    for rel, c in store["cost_files"].items():
+        cpu += c["cpu_s"]
+        wall += c["wall_s"]
+        kind = rel.split(os.sep)[0]
+        binaries.setdefault(c["binary"], set()).add("cost pass" if kind == "cost" else "spin-up" if kind == "spinup" else kind)
     with open(os.path.join(out, "meta.json"), "w") as f:
-        json.dump(dict(meta, settings_analysed=done, runs=sum(len(v) for v in per.values()),
+        json.dump(dict(meta, settings_analysed=done, runs=sum(len(v) for v in per.values()) + old.get("runs", 0),
                        total_cpu_s_of_timed_runs=round(cpu), total_wall_s_of_timed_runs=round(wall),
-                       binaries={b: sorted(v) for b, v in binaries.items()}), f, indent=1)
+                       binaries={b: sorted(v) for b, v in sorted(binaries.items())}), f, indent=1)
+    for k in ("runs", "cost_pass", "cost_files"):  # the same file whatever order the runs were found in
+        store[k] = dict(sorted(store[k].items()))
+    with open(os.path.join(out, STORE), "w") as f:
+        json.dump(store, f, indent=0)
     try:
         import stationary_plots
         stationary_plots.draw(rows, impacts, per, settings, out)

@@ -170,7 +170,9 @@ class Study:
                     self.failures.append(err)
             print("[%4.0f s] cost round %d/%d done" % (time.time() - t0, r, rounds), flush=True)
 
-    def settings(self):
+    def settings(self, to_run=True):
+        """The settings chosen (--quick, --only); to_run: without those whose binary is missing (the
+        analysis keeps them: their results may be stored)."""
         only = set(self.a.only.split(",")) if self.a.only else None
         out = []
         for st in SETTINGS:
@@ -178,7 +180,7 @@ class Study:
                 continue
             if only is not None and st[0] not in only and st[0] != "default":
                 continue
-            if st[4] == "float" and not os.access(self.a.dem_float, os.X_OK):
+            if to_run and st[4] == "float" and not os.access(self.a.dem_float, os.X_OK):
                 if not self.warned:
                     self.warned = True
                     print("no float binary at %s: precision skipped (cmake --preset float && cmake --build --preset "
@@ -267,7 +269,7 @@ def main():
     meta = {"quick": a.quick, "seeds": a.seeds, "cost_rev": 0.01 if a.quick else a.cost_rev, "spinup_rev": st.spinup, "transient_rev": st.transient,
             "window_rev": st.window, "series_interval_s": st.series, "jobs": a.jobs,
             "dem": os.path.relpath(a.dem, ROOT) if a.dem.startswith(ROOT) else a.dem}
-    n = sa.analyse(a.runs, a.out, [(s, setting_id(s[0], s[1], s[2])) for s in st.settings()], a.seeds, meta)
+    n = sa.analyse(a.runs, a.out, [(s, setting_id(s[0], s[1], s[2])) for s in st.settings(to_run=False)], a.seeds, meta)
     if n and a.readme != "none":
         sa.update_readme(a.readme, os.path.join(a.out, "table.md"))
     if st.failures:
@@ -277,9 +279,28 @@ def main():
         sys.exit("stationary_study.py: nothing to analyse yet")
     if a.quick:  # the smoke test: every setting analysed, every output written
         missing = check_outputs(a.out, st.settings(), not a.no_impacts)
+        missing += check_store(a, st, meta)
         if missing:
             sys.exit("stationary_study.py --quick: missing: " + "; ".join(missing))
         print("quick study complete: %d settings, outputs in %s" % (n, a.out))
+
+
+def check_store(a, st, meta):
+    """The results again from the store alone (runs.json, no run directories), as on a fresh machine
+    that has the committed results but not runs/: every text output must come out byte for byte."""
+    again, empty = a.out + "_from_store", a.runs + "_empty"
+    for d in (again, empty):
+        shutil.rmtree(d, ignore_errors=True)
+    shutil.copytree(a.out, again)
+    os.makedirs(empty)
+    sa.analyse(empty, again, [(s, setting_id(s[0], s[1], s[2])) for s in st.settings(to_run=False)], a.seeds, meta)
+    bad = []
+    for name in sorted(os.listdir(a.out)):
+        if name.endswith((".csv", ".json", ".md")):
+            with open(os.path.join(a.out, name), "rb") as f, open(os.path.join(again, name), "rb") as g:
+                if f.read() != g.read():
+                    bad.append("%s differs when analysed from %s alone" % (name, sa.STORE))
+    return bad
 
 
 def check_outputs(out, settings, impacts):
