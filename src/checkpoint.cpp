@@ -65,8 +65,8 @@ bool readAttr(hid_t loc, const char* name, hid_t type, T& v) {
   return rc >= 0;
 }
 
-hid_t makeGroups(hid_t file, const std::string& path) {
-  // Create intermediate groups for "a/b/c".
+/// Link-creation properties that create the intermediate groups of "a/b/c".
+hid_t intermediateGroups() {
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
   return lcpl;
@@ -74,7 +74,7 @@ hid_t makeGroups(hid_t file, const std::string& path) {
 
 template <class T>
 void writeData(hid_t file, const std::string& name, hid_t type, const std::vector<T>& v) {
-  hid_t lcpl = makeGroups(file, name);
+  hid_t lcpl = intermediateGroups();
   const hsize_t n = v.size();
   hid_t sp = H5Screate_simple(1, &n, nullptr);
   hid_t d = H5Dcreate2(file, name.c_str(), type, sp, lcpl, H5P_DEFAULT, H5P_DEFAULT);

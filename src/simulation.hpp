@@ -61,7 +61,7 @@ struct SimulationParams {
   double escape_fraction = 0.5;       ///< guard: centre this x radius beyond a wall or the box
   int guard_every = 10;               ///< steps between overlap guards (particle guards: every step)
   bool guards = true;                 ///< runtime guards on (the default; off only to measure their cost)
-  BodyParams bodies;                  ///< rigid bodies (shear cell); none by default
+  BodyParams bodies{};                ///< rigid bodies (shear cell); none by default
 };
 
 /// The particles' load on one wall, summed over every particle (Simulation::wallLoads()).

@@ -25,7 +25,9 @@ as figs 25-27 left) and profiles.png (the profiles of every case, figs 25-27 rig
 
 Resumable: a case with a summary.json is done; an interrupted one (Ctrl-C, SIGTERM or a killed
 session: the scenes write checkpoint.h5 every 300 s of wall time) continues from its newest
-checkpoint into <case>/resume_<k>/. Run it again with the same arguments to continue.
+checkpoint into <case>/resume_<k>/. Run it again with the same arguments to continue. Across machines:
+`--save-state DIR` copies the runs up to their newest checkpoint into DIR (committed), `--state DIR`
+restores the cases a new machine lacks and resumes them (run_state.py).
 
 Statistics: over all segments of a run, from series.csv (so a resumed run is analysed whole; the
 per-segment summary.json only sees its own segment). Sheared time = time - settle_time. The asymptotic
@@ -62,6 +64,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from tumbler_study import segments, window_stats  # noqa: E402  (the same resume layout and statistics)
 import bracket  # noqa: E402
+import run_state  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENES = os.path.join(ROOT, "scenes", "li2005")
@@ -254,6 +257,10 @@ def main():
     ap.add_argument("--only", default="", help="comma-separated cases to run (default: all; the tables show every "
                                                "case with results)")
     ap.add_argument("--fresh", action="store_true", help="delete the runs directory first (no resuming)")
+    ap.add_argument("--state", default=None, help="carried runs (run_state.py): a case missing from the runs "
+                                                  "directory is restored from here and resumed")
+    ap.add_argument("--save-state", default=None, metavar="DIR", help="copy the chosen cases' runs (up to their "
+                                                                      "newest checkpoint) into DIR and exit")
     a = ap.parse_args()
     runs = a.runs or os.path.join(ROOT, "runs", "science", "shear_quick" if a.quick else "shear")
     out = a.out or (os.path.join(runs, "results") if a.quick else os.path.join(ROOT, "docs", "science", "shear"))
@@ -263,9 +270,19 @@ def main():
     if unknown:
         ap.error("unknown case(s) %s (known: %s)" % (", ".join(unknown), ", ".join(CASES)))
     cases = [c for c in CASES if not only or c in only]
+    if a.save_state:
+        commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+        saved = run_state.save(runs, cases, a.save_state, os.path.relpath(a.dem, ROOT), commit.stdout.strip())
+        for c, v in sorted(saved.items()):
+            print("  %-10s %d segment(s), %s s simulated%s" % (c, v["segments"], v["simulated_time_s"],
+                                                              ", finished" if v["finished"] else ""))
+        return
     if a.fresh and os.path.isdir(runs):
         shutil.rmtree(runs)
     os.makedirs(runs, exist_ok=True)
+    for c in cases if a.state else []:
+        if run_state.restore(runs, c, a.state):
+            print("  %-10s restored from %s" % (c, a.state), flush=True)
     os.makedirs(out, exist_ok=True)
     t_start = time.time()
     print("# %s: %d cases (%s), %s of shearing, %d workers, runs in %s" % (
