@@ -9,8 +9,9 @@
   effect over the headline statistics in units of its noise band); below 1 the effect is in the noise.
 The recommended setting of a numerical knob is the cheapest whose intervals all include zero on
 the headline statistics (the default when none is). Where the knob has a most accurate setting
-(dt_fraction, table_points, min_gap), against that setting, walking from it towards cheaper ones
-and stopping at the first that differs. Of a law knob (normal, tangential, rolling: a physics
+(dt_fraction, table_points, min_gap), against that setting, walking from it towards coarser ones
+and stopping at the first that differs; of those quiet settings the cheapest that saves beyond the
+cost's spread, else the default where it is quiet, else the coarsest. Of a law knob (normal, tangential, rolling: a physics
 choice, not a numerical one) it is the default.
 """
 import math
@@ -61,14 +62,21 @@ def recommended(knob, sets):
             return all(not st[k]["significant_vs_reference"] for k, _ in HEADLINE if k in st)
         return s == dflt or all(not st[k]["significant"] for k, _ in HEADLINE if k in st)
 
-    if ref:  # walk from the reference towards cheaper settings; stop at the first that differs
+    if ref:  # walk from the reference towards coarser settings; stop at the first that differs
         # from it: a setting coarser than one that already differs is not taken on a wide interval
         ok = []
         for s in sorted(sets, key=ACCURACY_ORDER[knob]):
             if not quiet(s, sets[s]):
                 break
             ok.append(s)
-        return ok[-1] if ok else ref
+        if not ok:
+            return ref
+        # Of those, a coarser one only where it saves beyond the cost's spread: else the default
+        # where it is among them (no reason to change), else the coarsest.
+        saving = [s for s in ok if s != dflt and sets[s]["angle_deg"]["cost_ratio_max"] < 1.0]
+        if saving:
+            return min(saving, key=lambda s: sets[s]["angle_deg"]["cost_ratio"])
+        return dflt if dflt in ok else ok[-1]
     # Quiet on every headline statistic, and (unless it is the default) cheaper than the default on
     # every round (a saving inside the cost's own spread is not one).
     ok = [s for s, st in sets.items() if quiet(s, st) and (s == dflt or st["angle_deg"]["cost_ratio_max"] < 1.0)]
