@@ -165,10 +165,10 @@ NUMERIC = ("default_mean", "setting_mean", "effect", "effect_ci95", "noise_band9
 def load_store(out):
     path = os.path.join(out, STORE)
     if not os.path.exists(path):
-        return {"runs": {}, "cost_pass": {}, "cost_files": {}, "carried": {}}
+        return {"runs": {}, "cost_pass": {}, "cost_files": {}, "carried": {}, "is_asymptote": {}}
     with open(path) as f:
         st = json.load(f)
-    for k in ("runs", "cost_pass", "cost_files", "carried"):
+    for k in ("runs", "cost_pass", "cost_files", "carried", "is_asymptote"):
         st.setdefault(k, {})
     for v in st["runs"].values():  # JSON made the tuples lists and the profile's radii strings
         v["stats"] = {k: (w, b) for k, (w, b) in v["stats"].items()}
@@ -185,6 +185,44 @@ def typed_row(r):
     for k in ("significant", "significant_vs_reference", "seeds"):
         r[k] = int(r[k]) if r.get(k, "") != "" else 0
     return r
+
+
+def asymptote_rows(runs, out, seeds):
+    """is_asymptote.csv: per bed and seed, the until-stationary run of the default (its directory, else
+    runs.json's "is_asymptote"): revolutions run, why it stopped, the block-averaged IS (eq. 6.11,
+    is_li) over the last half with its standard error and drift; kept in runs.json."""
+    os.makedirs(out, exist_ok=True)
+    store = load_store(out)
+    found = store.setdefault("is_asymptote", {})
+    for bed in ("dry", "wet"):
+        for k in range(1, seeds + 1):
+            d = os.path.join(runs, "is_asymptote", "%s_s%d" % (bed, k))
+            try:
+                with open(os.path.join(d, "summary.json")) as f:
+                    sm = json.load(f)
+                with open(os.path.join(d, "cost.json")) as f:
+                    cpu = json.load(f)["cpu_s"]
+            except (OSError, ValueError):
+                continue
+            w = sm["asymptotic"]["intensity_of_segregation_li"]
+            found["%s_s%d" % (bed, k)] = {"bed": bed, "seed": k, "revolutions": sm["revolutions"],
+                                          "stopped_because": sm["stopped_because"], "is_li": w["mean"],
+                                          "is_li_se": w["standard_error"], "drift_per_rev": w["drift"],
+                                          "drift_se": w["drift_standard_error"], "stationary": w["stationary"],
+                                          "window": sm["asymptotic"]["window_revolutions"], "cpu_s": cpu}
+    if not found:
+        return
+    store["is_asymptote"] = dict(sorted(found.items()))
+    with open(os.path.join(out, STORE), "w") as f:
+        json.dump(store, f, indent=0)
+    fields = ["bed", "seed", "revolutions", "stopped_because", "is_li", "is_li_se", "drift_per_rev", "drift_se",
+              "stationary", "window", "cpu_s"]
+    with open(os.path.join(out, "is_asymptote.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for r in store["is_asymptote"].values():
+            w.writerow({k: (fmt(v, 5) if isinstance(v, float) else "%.4g-%.4g" % tuple(v) if k == "window" else v)
+                        for k, v in r.items()})
 
 
 def analyse(runs, out, settings, seeds, meta):

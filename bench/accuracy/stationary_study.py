@@ -148,6 +148,25 @@ class Study:
         out = os.path.join(self.a.runs, setting_id(knob, label, bed), "s%d" % seed)
         return self.run(out, scene, sets, prec)
 
+    def is_asymptote(self, beds):
+        """The default of each bed per seed from its segregated insertion until its IS is stationary
+        (tumbler.until_stationary, the engine's criterion: the drift over the last half within twice
+        its standard error), up to --max-rev revolutions: how long the IS takes to settle, and its
+        stationary value (sa.asymptote_rows writes is_asymptote.csv)."""
+        jobs = []
+        for bed in beds:
+            for k in range(1, self.a.seeds + 1):
+                sets = {"run.seed": str(k), "tumbler.revolutions": repr(0.02 if self.a.quick else 2.0),
+                        "tumbler.until_stationary": "true",
+                        "tumbler.max_revolutions": repr(0.04 if self.a.quick else self.a.max_rev),
+                        "run.series_interval": repr(self.series)}
+                jobs.append((os.path.join(self.a.runs, "is_asymptote", "%s_s%d" % (bed, k)), DRY if bed == "dry" else WET,
+                             sets))
+        with cf.ThreadPoolExecutor(self.a.jobs) as ex:
+            for err in ex.map(lambda j: self.run(j[0], j[1], j[2], "double"), jobs):
+                if err:
+                    self.failures.append(err)
+
     def cost_pass(self):
         """The cost of every setting measured apart from the window runs (which share the machine
         with each other and with whatever else runs): ROUNDS interleaved rounds, one run at a time,
@@ -245,6 +264,9 @@ def main():
     ap.add_argument("--no-cost", action="store_true", help="skip the separate cost pass")
     ap.add_argument("--cost-only", action="store_true", help="only the cost pass (and the impacts), no window runs")
     ap.add_argument("--cost-rev", type=float, default=0.2, help="revolutions of each cost-pass run")
+    ap.add_argument("--is-asymptote", default="", metavar="BEDS",
+                    help="comma-separated beds (dry, wet): run each seed's default until its IS is stationary")
+    ap.add_argument("--max-rev", type=float, default=10.0, help="the cap of an --is-asymptote run (revolutions)")
     a = ap.parse_args()
     a.seeds = a.seeds or (2 if a.quick else 3)
     a.readme = a.readme or ("none" if a.quick else os.path.join(ROOT, "README.md"))
@@ -259,16 +281,21 @@ def main():
     print("# %s  %s, %d seeds, spin-up %.3g rev, transient %.3g rev, window %.3g rev, %d jobs; load %.2f" % (
         time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "quick" if a.quick else "full", a.seeds, st.spinup,
         st.transient, st.window, a.jobs, os.getloadavg()[0]), flush=True)
-    if not a.analyse_only:
+    if a.is_asymptote and not a.analyse_only:
+        st.is_asymptote([b for b in a.is_asymptote.split(",") if b])
+    elif not a.analyse_only:
         if not a.cost_only:
             st.go()
         if not a.no_cost:
             st.cost_pass()
         if not a.no_impacts:
             sa.impact_rows(a, os.path.join(a.runs, "impacts"))
+        if a.quick:  # the smoke test covers the until-stationary runs too (capped at 0.04 revolution)
+            st.is_asymptote(["dry"])
     meta = {"quick": a.quick, "seeds": a.seeds, "cost_rev": 0.01 if a.quick else a.cost_rev, "spinup_rev": st.spinup, "transient_rev": st.transient,
             "window_rev": st.window, "series_interval_s": st.series, "jobs": a.jobs,
             "dem": os.path.relpath(a.dem, ROOT) if a.dem.startswith(ROOT) else a.dem}
+    sa.asymptote_rows(a.runs, a.out, a.seeds)
     n = sa.analyse(a.runs, a.out, [(s, setting_id(s[0], s[1], s[2])) for s in st.settings(to_run=False)], a.seeds, meta)
     if n and a.readme != "none":
         sa.update_readme(a.readme, os.path.join(a.out, "table.md"))
@@ -293,6 +320,7 @@ def check_store(a, st, meta):
         shutil.rmtree(d, ignore_errors=True)
     shutil.copytree(a.out, again)
     os.makedirs(empty)
+    sa.asymptote_rows(empty, again, a.seeds)
     sa.analyse(empty, again, [(s, setting_id(s[0], s[1], s[2])) for s in st.settings(to_run=False)], a.seeds, meta)
     bad = []
     for name in sorted(os.listdir(a.out)):
@@ -316,7 +344,8 @@ def check_outputs(out, settings, impacts):
             missing.append("stationary.csv rows of %s %s (%s): %d of %d" % (knob, label, bed, n, len(sa.STATS)))
         if knob != "default" and not os.path.exists(os.path.join(out, "panel_%s_%s.png" % (bed, knob))):
             missing.append("panel_%s_%s.png" % (bed, knob))
-    for name in ["table.md", "expected_error.json", "resolution.csv", "overview.png", "savings.png"] + (
+    for name in ["table.md", "expected_error.json", "resolution.csv", "overview.png", "savings.png",
+                 "is_asymptote.csv"] + (
             ["impacts.csv"] if impacts else []):
         if not os.path.exists(os.path.join(out, name)):
             missing.append(name)
