@@ -207,7 +207,7 @@ def asymptote_rows(runs, out, seeds):
             w = sm["asymptotic"]["intensity_of_segregation_li"]
             found["%s_s%d" % (bed, k)] = {"bed": bed, "seed": k, "revolutions": sm["revolutions"],
                                           "stopped_because": sm["stopped_because"], "is_li": w["mean"],
-                                          "is_li_se": w["standard_error"], "drift_per_rev": w["drift"],
+                                          "is_li_se": w["standard_error"], "drift_over_window": w["drift"],
                                           "drift_se": w["drift_standard_error"], "stationary": w["stationary"],
                                           "window": sm["asymptotic"]["window_revolutions"], "cpu_s": cpu}
     if not found:
@@ -215,7 +215,7 @@ def asymptote_rows(runs, out, seeds):
     store["is_asymptote"] = dict(sorted(found.items()))
     with open(os.path.join(out, STORE), "w") as f:
         json.dump(store, f, indent=0)
-    fields = ["bed", "seed", "revolutions", "stopped_because", "is_li", "is_li_se", "drift_per_rev", "drift_se",
+    fields = ["bed", "seed", "revolutions", "stopped_because", "is_li", "is_li_se", "drift_over_window", "drift_se",
               "stationary", "window", "cpu_s"]
     with open(os.path.join(out, "is_asymptote.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
