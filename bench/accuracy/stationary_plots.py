@@ -11,8 +11,8 @@ The recommended setting of a numerical knob is the cheapest whose intervals all 
 the headline statistics (the default when none is). Where the knob has a most accurate setting
 (dt_fraction, table_points, min_gap), against that setting, walking from it towards coarser ones
 and stopping at the first that differs; of those quiet settings the cheapest that saves beyond the
-cost's spread, else the default where it is quiet, else the coarsest. Of a law knob (normal, tangential, rolling: a physics
-choice, not a numerical one) it is the default.
+cost's spread, else the default where it is quiet, else the coarsest. Of a law knob (normal,
+tangential, rolling: a physics choice, not a numerical one) it is the default.
 """
 import math
 import os

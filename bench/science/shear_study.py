@@ -301,6 +301,16 @@ def main():
                 print("  FAILED: %s" % e, file=sys.stderr, flush=True)
     study_wall = time.time() - t_start
 
+    # A runs directory that lacks cases the committed tables have (a new machine, some cases carried by
+    # --state) must not overwrite them with fewer: its results go to OUT/partial/ instead.
+    prev = os.path.join(out, "cases.csv")
+    if not a.quick and a.out is None and os.path.exists(prev):
+        have = {c for c in CASES if segments(runs, c) and os.path.exists(os.path.join(segments(runs, c)[-1], "summary.json"))}
+        lost = sorted({r["case"] for r in csv.DictReader(open(prev))} - have)
+        if lost:
+            out = os.path.join(out, "partial")
+            os.makedirs(out, exist_ok=True)
+            print("  the committed tables have cases these runs lack (%s): results in %s" % (", ".join(lost), out))
     # Per case: the series over all segments and the asymptotic statistics of each quantity. Every case
     # with results is analysed (--only chooses what runs, not what the tables show).
     cases = list(CASES)
