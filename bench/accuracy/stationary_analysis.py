@@ -187,13 +187,11 @@ def typed_row(r):
     return r
 
 
-def asymptote_rows(runs, out, seeds):
+def asymptote_rows(runs, out, seeds, store):
     """is_asymptote.csv: per bed and seed, the until-stationary run of the default (its directory, else
-    runs.json's "is_asymptote"): revolutions run, why it stopped, the block-averaged IS (eq. 6.11,
-    is_li) over the last half with its standard error and drift; kept in runs.json."""
-    os.makedirs(out, exist_ok=True)
-    store = load_store(out)
-    found = store.setdefault("is_asymptote", {})
+    the store's "is_asymptote", which it updates): revolutions run, why it stopped, the block-averaged
+    IS (eq. 6.11, is_li) over the last half with its standard error and drift over that half."""
+    found = store["is_asymptote"]
     for bed in ("dry", "wet"):
         for k in range(1, seeds + 1):
             d = os.path.join(runs, "is_asymptote", "%s_s%d" % (bed, k))
@@ -212,25 +210,23 @@ def asymptote_rows(runs, out, seeds):
                                           "window": sm["asymptotic"]["window_revolutions"], "cpu_s": cpu}
     if not found:
         return
-    store["is_asymptote"] = dict(sorted(found.items()))
-    with open(os.path.join(out, STORE), "w") as f:
-        json.dump(store, f, indent=0)
     fields = ["bed", "seed", "revolutions", "stopped_because", "is_li", "is_li_se", "drift_over_window", "drift_se",
               "stationary", "window", "cpu_s"]
     with open(os.path.join(out, "is_asymptote.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
-        for r in store["is_asymptote"].values():
+        for _, r in sorted(found.items()):
             w.writerow({k: (fmt(v, 5) if isinstance(v, float) else "%.4g-%.4g" % tuple(v) if k == "window" else v)
                         for k, v in r.items()})
 
 
 def analyse(runs, out, settings, seeds, meta):
     """Reads every complete run (from its directory, else from the store), writes stationary.csv,
-    resolution.csv, expected_error.json, table.md, the pictures and the store into `out`; returns the
-    number of settings analysed."""
+    resolution.csv, expected_error.json, table.md, is_asymptote.csv, the pictures and the store into
+    `out`; returns the number of settings analysed."""
     os.makedirs(out, exist_ok=True)
     store = load_store(out)
+    asymptote_rows(runs, out, seeds, store)
     transient = meta["transient_rev"]
     per = {}  # setting id -> {seed: run stats}
     for st, sid in settings:
@@ -364,7 +360,7 @@ def analyse(runs, out, settings, seeds, meta):
         json.dump(dict(meta, settings_analysed=done, runs=sum(len(v) for v in per.values()) + old.get("runs", 0),
                        total_cpu_s_of_timed_runs=round(cpu), total_wall_s_of_timed_runs=round(wall),
                        binaries={b: sorted(v) for b, v in sorted(binaries.items())}), f, indent=1)
-    for k in ("runs", "cost_pass", "cost_files"):  # the same file whatever order the runs were found in
+    for k in ("runs", "cost_pass", "cost_files", "is_asymptote"):  # the same file in whatever order runs were found
         store[k] = dict(sorted(store[k].items()))
     with open(os.path.join(out, STORE), "w") as f:
         json.dump(store, f, indent=0)

@@ -152,7 +152,7 @@ class Study:
         """The default of each bed per seed from its segregated insertion until its IS is stationary
         (tumbler.until_stationary, the engine's criterion: the drift over the last half within twice
         its standard error), up to --max-rev revolutions: how long the IS takes to settle, and its
-        stationary value (sa.asymptote_rows writes is_asymptote.csv)."""
+        stationary value (the analysis writes is_asymptote.csv)."""
         jobs = []
         for bed in beds:
             for k in range(1, self.a.seeds + 1):
@@ -295,7 +295,6 @@ def main():
     meta = {"quick": a.quick, "seeds": a.seeds, "cost_rev": 0.01 if a.quick else a.cost_rev, "spinup_rev": st.spinup, "transient_rev": st.transient,
             "window_rev": st.window, "series_interval_s": st.series, "jobs": a.jobs,
             "dem": os.path.relpath(a.dem, ROOT) if a.dem.startswith(ROOT) else a.dem}
-    sa.asymptote_rows(a.runs, a.out, a.seeds)
     n = sa.analyse(a.runs, a.out, [(s, setting_id(s[0], s[1], s[2])) for s in st.settings(to_run=False)], a.seeds, meta)
     if n and a.readme != "none":
         sa.update_readme(a.readme, os.path.join(a.out, "table.md"))
@@ -320,7 +319,6 @@ def check_store(a, st, meta):
         shutil.rmtree(d, ignore_errors=True)
     shutil.copytree(a.out, again)
     os.makedirs(empty)
-    sa.asymptote_rows(empty, again, a.seeds)
     sa.analyse(empty, again, [(s, setting_id(s[0], s[1], s[2])) for s in st.settings(to_run=False)], a.seeds, meta)
     bad = []
     for name in sorted(os.listdir(a.out)):

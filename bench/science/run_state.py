@@ -31,7 +31,10 @@ def save(runs, cases, state, binary, commit):
     """Copy each case's segments (up to its newest checkpoint) into state/<case>/; returns {case: info}."""
     os.makedirs(state, exist_ok=True)
     path = os.path.join(state, "state.json")
-    info = json.load(open(path)) if os.path.exists(path) else {}
+    info = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            info = json.load(f)
     for c in cases:
         segs = segments(runs, c)
         done = bool(segs) and os.path.exists(os.path.join(segs[-1], "summary.json"))
