@@ -38,6 +38,7 @@ import cell_size
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENES = os.path.join(ROOT, "scenes", "li2005")
+COMMITTED = os.path.join(ROOT, "docs", "science", "tumbler")
 
 # case -> (scene, extra --set overrides, revolutions or None for --revolutions). The "-E4" pair repeats
 # 6.8a/b with 4x the Young's modulus (yield stress scaled by 4^0.8 to keep Thornton's yield velocity)
@@ -45,6 +46,11 @@ SCENES = os.path.join(ROOT, "scenes", "li2005")
 # the table compares it with the soft pair over the same first 2 revolutions.
 STIFF = ["species.0.youngs_modulus=4.0e7", "species.1.youngs_modulus=4.0e7", "wall.youngs_modulus=4.0e7",
          "species.0.yield_stress=1.18e6", "species.1.yield_stress=1.18e6"]
+# The "-D60" pair repeats 6.8a/b in a 60 mm drum (30 large diameters instead of 20, 2969 particles) at the
+# same Froude number (rpm 14 sqrt(40/60)), the series and snapshots at the same fractions of a revolution,
+# for 6 revolutions: is the wet bed's slumping (and the sign of the change) a drum-size effect?
+D60 = ["tumbler.diameter=0.06", "tumbler.rpm=11.431", "run.series_interval=0.13122",
+       "run.snapshot_interval=0.65611"]
 CASES = {
     "6.8a": ("tumbler_6.8a.toml", [], None),
     "6.8b": ("tumbler_6.8b.toml", [], None),
@@ -52,10 +58,13 @@ CASES = {
     "6.8d": ("tumbler_6.8d.toml", [], None),
     "6.8a-E4": ("tumbler_6.8a.toml", STIFF, 2.0),
     "6.8b-E4": ("tumbler_6.8b.toml", STIFF, 2.0),
+    "6.8a-D60": ("tumbler_6.8a.toml", D60, 6.0),
+    "6.8b-D60": ("tumbler_6.8b.toml", D60, 6.0),
 }
 # (dry, wet, the source's IS dry, IS wet, change %, only the first N revolutions or None)
 PAIRS = [("6.8a", "6.8b", 0.39, 0.30, 23.0, None), ("6.8c", "6.8d", 0.25, 0.33, -29.0, None),
-         ("6.8a", "6.8b", 0.39, 0.30, 23.0, 2.0), ("6.8a-E4", "6.8b-E4", 0.39, 0.30, 23.0, 2.0)]
+         ("6.8a", "6.8b", 0.39, 0.30, 23.0, 2.0), ("6.8a-E4", "6.8b-E4", 0.39, 0.30, 23.0, 2.0),
+         ("6.8a", "6.8b", 0.39, 0.30, 23.0, 6.0), ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, 6.0)]
 
 
 def segments(runs, case):
@@ -96,11 +105,24 @@ def run_case(dem, runs, case, revs, quick):
     return case, how, time.time() - t0
 
 
+def finished(runs, case):
+    segs = segments(runs, case)
+    return bool(segs) and os.path.exists(os.path.join(segs[-1], "summary.json"))
+
+
 def read_series(runs, case, upto=None, column="is_li"):
-    """revolutions and `column` over all segments (a resumed segment repeats no earlier row), up to `upto`."""
+    """revolutions and `column` over all segments (a resumed segment repeats no earlier row), up to `upto`.
+    A case without runs here (a new machine) is read from its committed is_<case>.csv, where that has the
+    column (the files of before 2026-12-18 carry is_li only)."""
     rev, isl = [], []
-    for d in segments(runs, case):
-        with open(os.path.join(d, "series.csv")) as f:
+    files = [os.path.join(d, "series.csv") for d in segments(runs, case)]
+    if not files and os.path.exists(os.path.join(COMMITTED, "is_%s.csv" % case)):
+        files = [os.path.join(COMMITTED, "is_%s.csv" % case)]
+    for path in files:
+        with open(path) as f:
+            if column not in (csv.DictReader(f).fieldnames or []):
+                return [], []
+            f.seek(0)
             for row in csv.DictReader(f):
                 x = float(row["revolutions"])
                 if (rev and x <= rev[-1]) or (upto is not None and x > upto + 1e-9):
@@ -132,6 +154,26 @@ def window_stats(t, v, window, blocks=8):
     drift, drift_se = slope * blocks, math.sqrt(rss / (blocks - 2)) / math.sqrt(sxx) * blocks
     return {"mean": mean, "sem": sd / math.sqrt(blocks), "drift": drift, "drift_se": drift_se,
             "stationary": abs(drift) <= 2 * drift_se, "window": [t0, t[-1]], "samples": sum(cnt)}
+
+
+def case_stats(runs, case, upto=None):
+    """window_stats of IS over the last half of the case's series (up to `upto` revolutions), and the flow
+    regime beside it: the dynamic angle of repose over the same window, whose spread tells a continuously
+    rolling surface (small) from avalanches or slumping (large); NaN where the series has no angles."""
+    rev, isl = read_series(runs, case, upto)
+    if len(rev) < 16:
+        return None
+    span = rev[-1] - rev[0]
+    st = window_stats(rev, isl, 0.5 * span)
+    ra, ang = read_series(runs, case, upto, column="angle_of_repose_deg")
+    win = [v for x, v in zip(ra, ang) if x >= ra[-1] - 0.5 * span and math.isfinite(v)] if ra else []
+    if st:
+        st["angle_mean_deg"] = st["angle_sd_deg"] = float("nan")
+        if len(win) > 1:
+            mu = sum(win) / len(win)
+            st["angle_mean_deg"] = mu
+            st["angle_sd_deg"] = math.sqrt(sum((v - mu) ** 2 for v in win) / (len(win) - 1))
+    return st
 
 
 def phase_of(dem, case):
@@ -180,27 +222,27 @@ def main():
                 print("  FAILED: %s" % e, file=sys.stderr, flush=True)
     study_wall = time.time() - t_start
 
-    # Per case: the IS series (committed as CSV) and its asymptotic statistics.
+    # A runs directory that lacks cases with committed results (a new machine) must not overwrite the
+    # committed tables with fewer rows: its results go to OUT/partial/. The pairs compared over their
+    # first revolutions read a missing case from its committed is_<case>.csv.
+    lost = [c for c in CASES if not finished(runs, c) and os.path.exists(os.path.join(COMMITTED, "is_%s.csv" % c))]
+    if not a.quick and a.out is None and lost:
+        out = os.path.join(out, "partial")
+        os.makedirs(out, exist_ok=True)
+        print("  the committed results have cases these runs lack (%s): results in %s" % (", ".join(lost), out))
+    # Per case: the IS series (committed as CSV, with the angle of repose) and its asymptotic statistics.
     stats, timing = {}, {}
     for c in cases:
-        segs = segments(runs, c)
-        if not segs or not os.path.exists(os.path.join(segs[-1], "summary.json")):
+        if not finished(runs, c):
             continue
+        segs = segments(runs, c)
         rev, isl = read_series(runs, c)
+        _, ang = read_series(runs, c, column="angle_of_repose_deg")
         with open(os.path.join(out, "is_%s.csv" % c), "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["revolutions", "is_li"])
-            w.writerows(zip(rev, isl))
-        span = rev[-1] - rev[0]
-        stats[c] = window_stats(rev, isl, 0.5 * span)
-        # The flow regime beside IS: the dynamic angle of repose over the same window; its spread
-        # tells a continuously rolling surface (small) from avalanches or slumping (large).
-        ra, ang = read_series(runs, c, column="angle_of_repose_deg")
-        win = [v for x, v in zip(ra, ang) if x >= ra[-1] - 0.5 * span and math.isfinite(v)]
-        if stats[c] and len(win) > 1:
-            mu = sum(win) / len(win)
-            stats[c]["angle_mean_deg"] = mu
-            stats[c]["angle_sd_deg"] = math.sqrt(sum((v - mu) ** 2 for v in win) / (len(win) - 1))
+            w.writerow(["revolutions", "is_li", "angle_of_repose_deg"])
+            w.writerows(zip(rev, isl, ang))
+        stats[c] = case_stats(runs, c)
         walls = [json.load(open(os.path.join(d, "summary.json")))["wall_seconds"]
                  for d in segs if os.path.exists(os.path.join(d, "summary.json"))]
         summ = json.load(open(os.path.join(segs[-1], "summary.json")))
@@ -209,16 +251,15 @@ def main():
 
     rows = []
     for dry, wet, src_dry, src_wet, src_change, upto in PAIRS:
-        if dry not in stats or wet not in stats or not stats[dry] or not stats[wet]:
-            continue
         if upto is not None and not a.quick:  # the same first `upto` revolutions of both runs
-            d_ = window_stats(*read_series(runs, dry, upto), 0.5 * upto)
-            w_ = window_stats(*read_series(runs, wet, upto), 0.5 * upto)
-            if not d_ or not w_:
+            d_, w_ = case_stats(runs, dry, upto), case_stats(runs, wet, upto)
+            if not d_ or not w_ or min(d_["window"][1], w_["window"][1]) < upto - 1e-6:
                 continue
             pair_stats = (d_, w_)
-        else:
+        elif stats.get(dry) and stats.get(wet):
             pair_stats = (stats[dry], stats[wet])
+        else:
+            continue
         r1, r2, ph = phase_of(a.dem, wet)
         d, w = pair_stats
         ch = (d["mean"] - w["mean"]) / d["mean"] * 100
@@ -229,10 +270,8 @@ def main():
                      "is_dry": d["mean"], "is_dry_sem": d["sem"], "is_wet": w["mean"], "is_wet_sem": w["sem"],
                      "change_percent": ch, "change_sem": err, "significant": abs(ch) > 2 * err,
                      "sign_agrees": agrees, "dry_stationary": d["stationary"], "wet_stationary": w["stationary"],
-                     "angle_dry_deg": stats[dry].get("angle_mean_deg", float("nan")),
-                     "angle_dry_sd": stats[dry].get("angle_sd_deg", float("nan")),
-                     "angle_wet_deg": stats[wet].get("angle_mean_deg", float("nan")),
-                     "angle_wet_sd": stats[wet].get("angle_sd_deg", float("nan")),
+                     "angle_dry_deg": d["angle_mean_deg"], "angle_dry_sd": d["angle_sd_deg"],
+                     "angle_wet_deg": w["angle_mean_deg"], "angle_wet_sd": w["angle_sd_deg"],
                      "source_is_dry": src_dry, "source_is_wet": src_wet, "source_change_percent": src_change})
     with open(os.path.join(out, "table.csv"), "w", newline="") as f:
         if rows:
