@@ -30,7 +30,7 @@ from make_bed import write_data  # noqa: E402
 MATERIAL = dict(E=5e7, nu=0.3, mu=0.5, rho=2500.0, d=2e-3)
 DT = 5e-6           # s; Rayleigh step of the smallest bed sphere (r = 0.98 mm) is 3.8e-5 s
 SKIN = 0.1 * MATERIAL["d"]  # 2e-4 m
-GRAVITY = 9.81      # drum only, along -y
+GRAVITY = 9.81      # drum: along -y; settled bed: along -z (periodic bed: none)
 
 
 def moduli(m=MATERIAL):
@@ -190,7 +190,7 @@ def lammps_pair(style):
             "tangential %s NULL 0.0 %g\n" % (E, nu, tang, mu))
 
 
-def lammps_wall(style, R, omega):
+def lammps_wall(style, R, omega, plane=None):
     """The drum in LAMMPS: fix wall/gran/region on a rotating cylinder region. (fix wall/gran
     zcylinder + shear accumulates the wall velocity over atoms in this LAMMPS version
     (`vwall[0] += ...` inside the atom loop): the bed gains 40x KE in 2000 steps.)"""
@@ -202,13 +202,19 @@ def lammps_wall(style, R, omega):
         tang = "mindlin" if style == "lmp-mindlin" else "mindlin/force"
         model = ("granular hertz/material %g 0.0 %g damping mass_velocity tangential %s NULL 0.0 %g"
                  % (E, nu, tang, mu))
+    if plane:
+        return "fix wall all wall/gran %s %s\n" % (model, plane)
     return ("variable theta equal %.17g*elapsed*dt\n"
             "region drum cylinder z 0 0 %.17g INF INF side in move NULL NULL NULL rotate v_theta 0 0 0 0 0 1\n"
             "fix wall all wall/gran/region %s region drum\n" % (omega, R, model))
 
 
 def input_script(o):
-    drum = o.case == "drum"
+    drum, settled = o.case == "drum", o.case == "settled"
+    bounds = "f f p" if drum else ("p p f" if settled else "p p p")
+    if settled and not o.zhi:   # the walls where our box puts them: the data file's zlo, zhi
+        lo, hi, _, _ = read_data(o.data)
+        o.zlo, o.zhi = lo[2], hi[2]
     code = "lammps" if o.style.startswith("lmp") or o.style == "settle" else "liggghts"
     L = []
     a = L.append
@@ -217,12 +223,12 @@ def input_script(o):
     if code == "lammps":
         a("atom_style sphere")
         a("atom_modify map array")
-        a("boundary %s" % ("f f p" if drum else "p p p"))
+        a("boundary %s" % bounds)
         a("comm_modify vel yes")
     else:
         a("atom_style granular")
         a("atom_modify map array")
-        a("boundary %s" % ("f f p" if drum else "p p p"))
+        a("boundary %s" % bounds)
         a("newton off")
         a("communicate single vel yes")
     a("read_data %s" % o.data)
@@ -233,13 +239,15 @@ def input_script(o):
         kn, kt = lammps_kn_kt()
         a("pair_style gran/hertz/history %.17g %.17g 3e8 1.5e8 %g 1" % (kn, kt, MATERIAL["mu"]))
         a("pair_coeff * *")
-        a("fix wall all wall/gran hertz/history %.17g %.17g 3e8 1.5e8 %g 1 zcylinder %.17g" %
-          (kn, kt, MATERIAL["mu"], o.radius))
+        a("fix wall all wall/gran hertz/history %.17g %.17g 3e8 1.5e8 %g 1 %s" %
+          (kn, kt, MATERIAL["mu"], "zplane 0.0 NULL" if settled else "zcylinder %.17g" % o.radius))
         a("fix drag all viscous 2e-4")
     elif code == "lammps":
         a(lammps_pair(o.style).strip())
         if drum:
             a(lammps_wall(o.style, o.radius, o.omega).strip())
+        if settled:   # the floor and the box's lid (never touched), as our box's two z walls
+            a(lammps_wall(o.style, 0, 0, "zplane %.17g %.17g" % (o.zlo, o.zhi)).strip())
     else:
         E, nu, mu = MATERIAL["E"], MATERIAL["nu"], MATERIAL["mu"]
         ntypes = 1
@@ -252,9 +260,12 @@ def input_script(o):
         if drum:
             a("fix wall all wall/gran model hertz tangential history primitive type 1 zcylinder %.17g 0. 0. shear x %.17g"
               % (o.radius, o.omega))
+        if settled:
+            a("fix floor all wall/gran model hertz tangential history primitive type 1 zplane %.17g" % o.zlo)
+            a("fix lid all wall/gran model hertz tangential history primitive type 1 zplane %.17g" % o.zhi)
     a("fix integ all nve/sphere")
-    if drum:
-        a("fix grav all gravity %g vector 0 -1 0" % GRAVITY)
+    if drum or settled:
+        a("fix grav all gravity %g vector 0 %s" % (GRAVITY, "0 -1" if settled else "-1 0"))
     a("timestep %.17g" % (o.dt if o.dt else DT))
     a("compute erot all erotate/sphere")
     a("compute ket all ke")
@@ -292,7 +303,8 @@ def cmd_scene(o):
     a("[run]")
     a("dt = %.17g" % (o.dt if o.dt else DT))
     a("skin = 0.1")
-    a("gravity = %s" % ("[0.0, -%g, 0.0]" % GRAVITY if o.case == "drum" else "[0.0, 0.0, 0.0]"))
+    a("gravity = %s" % {"drum": "[0.0, -%g, 0.0]" % GRAVITY, "settled": "[0.0, 0.0, -%g]" % GRAVITY}.get(
+        o.case, "[0.0, 0.0, 0.0]"))
     a("max_impact_speed = %g" % o.max_impact_speed)
     a("[initial]")
     a('lammps_data = "%s"' % os.path.abspath(o.data))
@@ -320,7 +332,7 @@ def cmd_scene(o):
         a("revolutions = %.17g" % ((o.steps - 0.25) * (o.dt if o.dt else DT) * rpm / 60))
     else:
         a("[box]")
-        a("periodic = [true, true, true]")
+        a("periodic = [true, true, %s]" % ("false" if o.case == "settled" else "true"))
         a("steps = %d" % o.steps)
     sys.stdout.write("\n".join(L) + "\n")
 
@@ -442,7 +454,7 @@ def cmd_report(o):
     ref = {(t["case"], t["cores"]): t["pss"] for t in table if t["code"] == "lmp-hh"}
     order = ["lmp-hh", "lmp-mindlin", "lmp-mindlin-force", "lig", "ours-serial", "ours-omp",
              "ours-serial-linear", "ours-omp-linear"]
-    cases = ["bed1e4", "bed1e5", "drum1e4"]
+    cases = ["bed1e4", "bed1e5", "drum1e4", "settled1e4"]
     table.sort(key=lambda t: (cases.index(t["case"]) if t["case"] in cases else 9, t["cores"],
                               order.index(t["code"]) if t["code"] in order else 99))
     out = []
@@ -574,13 +586,15 @@ def main():
     q.set_defaults(f=cmd_drum_spin)
     for name, f in (("input", cmd_input), ("scene", cmd_scene)):
         q = sp.add_parser(name)
-        q.add_argument("--case", choices=["bed", "drum"], required=True)
+        q.add_argument("--case", choices=["bed", "drum", "settled"], required=True)
         q.add_argument("--data", required=True)
         q.add_argument("--steps", type=int, required=True)
         q.add_argument("--dt", type=float, default=0)
         q.add_argument("--radius", type=float, default=0)
         q.add_argument("--depth", type=float, default=0)
         q.add_argument("--omega", type=float, default=0)
+        q.add_argument("--zlo", type=float, default=0, help="settled: the floor")
+        q.add_argument("--zhi", type=float, default=0, help="settled: the box's lid")
         q.add_argument("--mu", type=float, default=None, help="friction override (check runs)")
         if name == "input":
             q.add_argument("--style", required=True, choices=list(STYLES) + ["settle"])

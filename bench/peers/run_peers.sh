@@ -2,22 +2,23 @@
 # Our engine against LAMMPS (Debian 20220106) and LIGGGHTS (Debian 3.8.0) on the same scenes,
 # from the same data files, on 1 and 2 cores. See docs/peers.md.
 #
-#   bench/peers/run_peers.sh [--quick] [--out DIR] [--repeats N] [--cases "bed1e4 bed1e5 drum1e4"]
+#   bench/peers/run_peers.sh [--quick] [--out DIR] [--repeats N] [--cases "bed1e4 bed1e5 drum1e4 settled1e4"]
 #                            [--no-install] [--no-build] [--dem BIN] [--dem-serial BIN]
-#                            [--omp-wait passive|active] [--skip-check] [--skip-speed]
+#                            [--omp-wait passive|active] [--skip-check] [--skip-speed] [--cores "1 2"]
 #
 # --quick: fewer steps, 1 repeat. --dem/--dem-serial: use these binaries instead of building
 # build/openmp/dem and build/serial/dem with the project's presets. Writes into DIR (default
 # build/peers/<date-time>): table.md, results.csv, results.jsonl, machine.txt, runs/ (inputs,
-# logs, run directories). Data files are cached in build/peers/cache/.
+# logs, run directories). Data files are cached in build/peers/cache/. --cores: the core counts of
+# the speed runs (default "1 2"; "1" while something else holds the second core).
 set -euo pipefail
 
 ARGS="$*"
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 HERE="$ROOT/bench/peers"
 PY="python3 $HERE/peers.py"
-QUICK=0 OUT="" REPEATS="" CASES="bed1e4 bed1e5 drum1e4" INSTALL=1 BUILD=1 DEM="" DEM_SERIAL=""
-OMP_WAIT=passive CHECK=1 SPEED=1
+QUICK=0 OUT="" REPEATS="" CASES="bed1e4 bed1e5 drum1e4 settled1e4" INSTALL=1 BUILD=1 DEM="" DEM_SERIAL=""
+OMP_WAIT=passive CHECK=1 SPEED=1 CORES="1 2"
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) QUICK=1 ;;
@@ -31,6 +32,7 @@ while [ $# -gt 0 ]; do
     --omp-wait) OMP_WAIT=$2; shift ;;
     --skip-check) CHECK=0 ;;
     --skip-speed) SPEED=0 ;;
+    --cores) CORES=$2; shift ;;
     -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "run_peers.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
@@ -38,9 +40,9 @@ while [ $# -gt 0 ]; do
 done
 if [ -z "$REPEATS" ]; then REPEATS=$([ $QUICK = 1 ] && echo 1 || echo 3); fi
 if [ $QUICK = 1 ]; then
-  declare -A STEPS=([bed1e4]=400 [bed1e5]=60 [drum1e4]=400)
+  declare -A STEPS=([bed1e4]=400 [bed1e5]=60 [drum1e4]=400 [settled1e4]=400)
 else
-  declare -A STEPS=([bed1e4]=2000 [bed1e5]=300 [drum1e4]=2000)
+  declare -A STEPS=([bed1e4]=2000 [bed1e5]=300 [drum1e4]=2000 [settled1e4]=4000)
 fi
 CHECK_STEPS=200 CHECK0_STEPS=20
 [ -n "$OUT" ] || OUT="$ROOT/build/peers/$(date +%Y%m%d-%H%M%S)"
@@ -86,6 +88,7 @@ if [ -z "$DEM_SERIAL" ]; then
     fi
   fi
 fi
+DEM=$(realpath -m "$DEM") DEM_SERIAL=$(realpath -m "$DEM_SERIAL")   # the runs cd into their directories
 SERIAL_BIN="$DEM_SERIAL"
 [ -x "$DEM_SERIAL" ] || SERIAL_BIN="$DEM"   # then --backend serial of the OpenMP build
 [ -x "$DEM" ] || { echo "run_peers.sh: $DEM not built" >&2; exit 1; }
@@ -126,8 +129,18 @@ if [[ " $CASES " == *" drum1e4 "* ]] && [ ! -f "$CACHE/drum1e4.data" ]; then
   (cd "$CACHE" && OMP_NUM_THREADS=1 "${MPIRUN[@]}" -np 1 lmp -in settle.in -log settle.log -screen none)
   $PY drum-spin --in "$CACHE/drum_settled.data" --omega "$DRUM_W" --radius "$DRUM_R" --out "$CACHE/drum1e4.data"
 fi
-data_of() { case $1 in bed1e4) echo "$CACHE/bed1e4.data" ;; bed1e5) echo "$CACHE/bed1e5.data" ;; drum1e4) echo "$CACHE/drum1e4.data" ;; esac; }
-kind_of() { case $1 in drum*) echo drum ;; *) echo bed ;; esac; }
+if [[ " $CASES " == *" settled1e4 "* ]] && [ ! -f "$CACHE/settled1e4.data" ]; then
+  # A bed at rest under gravity on a frictional floor (periodic x, y): what a real packed bed looks
+  # like, ~2/3 of the listed pairs touching, the loads varying slowly (bench/peers/settled_bed.py).
+  log "settled bed: settling 22^3 spheres on a floor in LAMMPS (damped, 0.3 s simulated, once, cached)"
+  python3 "$HERE/settled_bed.py" init --m 22 --out "$CACHE/settled_lattice.data"
+  $PY input --case settled --style settle --data "$CACHE/settled_lattice.data" --steps 30000 --dt 1e-5 \
+      --thermo 5000 --final "$CACHE/settled_raw.data" > "$CACHE/settle_bed.in"
+  (cd "$CACHE" && OMP_NUM_THREADS=1 "${MPIRUN[@]}" -np 1 lmp -in settle_bed.in -log settle_bed.log -screen none)
+  python3 "$HERE/settled_bed.py" start --in "$CACHE/settled_raw.data" --out "$CACHE/settled1e4.data"
+fi
+data_of() { echo "$CACHE/$1.data"; }
+kind_of() { case $1 in drum*) echo drum ;; settled*) echo settled ;; *) echo bed ;; esac; }
 
 # ---- one run ---------------------------------------------------------------------------------
 # run_one PHASE CASE CODE CORES STEPS REP [MU]
@@ -188,6 +201,7 @@ if [ $SPEED = 1 ]; then
     for case in $CASES; do
       for cfg in "${CONFIGS[@]}"; do
         read -r code cores <<< "$cfg"
+        [[ " $CORES " == *" $cores "* ]] || continue
         run_one speed $case $code $cores ${STEPS[$case]} $rep
       done
     done

@@ -13,6 +13,7 @@ refuses the file with a clear message, and state.json names the commit whose bin
 import json
 import os
 import shutil
+import subprocess
 import time
 
 from tumbler_study import segments
@@ -81,3 +82,29 @@ def restore(runs, case, state):
         return False
     shutil.copytree(src, dst)
     return True
+
+
+def add_arguments(ap):
+    """The studies' --state / --save-state options."""
+    ap.add_argument("--state", default=None, help="carried runs (run_state.py): a case missing from the runs "
+                                                  "directory is restored from here and resumed")
+    ap.add_argument("--save-state", default=None, metavar="DIR", help="copy the chosen cases' runs (up to their "
+                                                                      "newest checkpoint) into DIR and exit")
+
+
+def apply(a, root, runs, cases):
+    """--save-state: save the cases and return True (the study exits); --state: restore the cases the runs
+    directory lacks and return False."""
+    if a.save_state:
+        commit = subprocess.run(["git", "-C", root, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+        saved = save(runs, cases, a.save_state, os.path.relpath(a.dem, root), commit.stdout.strip())
+        for c, v in sorted(saved.items()):
+            if c in cases:
+                print("  %-10s %d segment(s), %s s simulated%s" % (c, v["segments"], v["simulated_time_s"],
+                                                                  ", finished" if v["finished"] else ""))
+        return True
+    os.makedirs(runs, exist_ok=True)
+    for c in cases if a.state else []:
+        if restore(runs, c, a.state):
+            print("  %-10s restored from %s" % (c, a.state), flush=True)
+    return False

@@ -257,10 +257,7 @@ def main():
     ap.add_argument("--only", default="", help="comma-separated cases to run (default: all; the tables show every "
                                                "case with results)")
     ap.add_argument("--fresh", action="store_true", help="delete the runs directory first (no resuming)")
-    ap.add_argument("--state", default=None, help="carried runs (run_state.py): a case missing from the runs "
-                                                  "directory is restored from here and resumed")
-    ap.add_argument("--save-state", default=None, metavar="DIR", help="copy the chosen cases' runs (up to their "
-                                                                      "newest checkpoint) into DIR and exit")
+    run_state.add_arguments(ap)
     a = ap.parse_args()
     runs = a.runs or os.path.join(ROOT, "runs", "science", "shear_quick" if a.quick else "shear")
     out = a.out or (os.path.join(runs, "results") if a.quick else os.path.join(ROOT, "docs", "science", "shear"))
@@ -270,19 +267,10 @@ def main():
     if unknown:
         ap.error("unknown case(s) %s (known: %s)" % (", ".join(unknown), ", ".join(CASES)))
     cases = [c for c in CASES if not only or c in only]
-    if a.save_state:
-        commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
-        saved = run_state.save(runs, cases, a.save_state, os.path.relpath(a.dem, ROOT), commit.stdout.strip())
-        for c, v in sorted(saved.items()):
-            print("  %-10s %d segment(s), %s s simulated%s" % (c, v["segments"], v["simulated_time_s"],
-                                                              ", finished" if v["finished"] else ""))
-        return
-    if a.fresh and os.path.isdir(runs):
+    if a.fresh and os.path.isdir(runs) and not a.save_state:
         shutil.rmtree(runs)
-    os.makedirs(runs, exist_ok=True)
-    for c in cases if a.state else []:
-        if run_state.restore(runs, c, a.state):
-            print("  %-10s restored from %s" % (c, a.state), flush=True)
+    if run_state.apply(a, ROOT, runs, cases):
+        return
     os.makedirs(out, exist_ok=True)
     t_start = time.time()
     print("# %s: %d cases (%s), %s of shearing, %d workers, runs in %s" % (

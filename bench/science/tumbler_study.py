@@ -12,7 +12,9 @@ cell-size check (cell_size.py, `dem mix`): cell_size.csv, cell_size_change_<dry>
 
 Resumable: a case with a summary.json is done; an interrupted one (Ctrl-C, SIGTERM or a killed
 session: every run writes checkpoint.h5 every 5 minutes of wall time) continues from its newest
-checkpoint into <case>/resume_<k>/. Run it again with the same arguments to continue.
+checkpoint into <case>/resume_<k>/. Run it again with the same arguments to continue. Across machines:
+`--save-state DIR --only CASES` copies the runs up to their newest checkpoint into DIR (committed),
+`--state DIR` restores the cases a new machine lacks and resumes them (run_state.py).
 
 Statistics (the same as src/analysis/stationary.hpp, so the per-run summary.json agrees): IS is
 eq. 6.11 verbatim (`is_li`: the standard deviation of the cell concentrations, not normalised, as
@@ -64,6 +66,7 @@ CASES = {
 # (dry, wet, the source's IS dry, IS wet, change %, only the first N revolutions or None)
 PAIRS = [("6.8a", "6.8b", 0.39, 0.30, 23.0, None), ("6.8c", "6.8d", 0.25, 0.33, -29.0, None),
          ("6.8a", "6.8b", 0.39, 0.30, 23.0, 2.0), ("6.8a-E4", "6.8b-E4", 0.39, 0.30, 23.0, 2.0),
+         ("6.8a", "6.8b", 0.39, 0.30, 23.0, 4.0), ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, 4.0),
          ("6.8a", "6.8b", 0.39, 0.30, 23.0, 6.0), ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, 6.0)]
 
 
@@ -187,6 +190,7 @@ def phase_of(dem, case):
 
 
 def main():
+    import run_state  # imports segments() from here
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--dem", default=os.path.join(ROOT, "build", "openmp", "dem"))
@@ -197,15 +201,17 @@ def main():
     ap.add_argument("--revolutions", type=float, default=None, help="per case (default 8; quick 0.04)")
     ap.add_argument("--only", default="", help="comma-separated cases (default: all)")
     ap.add_argument("--fresh", action="store_true", help="delete the runs directory first (no resuming)")
+    run_state.add_arguments(ap)
     a = ap.parse_args()
     revs = a.revolutions or (0.02 if a.quick else 8.0)
     runs = a.runs or os.path.join(ROOT, "runs", "science", "tumbler_quick" if a.quick else "tumbler")
     out = a.out or (os.path.join(runs, "results") if a.quick else os.path.join(ROOT, "docs", "science", "tumbler"))
     fig = a.figure or os.path.join(os.path.dirname(a.dem), "dem_figure")
     cases = [c for c in CASES if not a.only or c in a.only.split(",")]
-    if a.fresh and os.path.isdir(runs):
+    if a.fresh and os.path.isdir(runs) and not a.save_state:
         shutil.rmtree(runs)
-    os.makedirs(runs, exist_ok=True)
+    if run_state.apply(a, ROOT, runs, cases):
+        return
     os.makedirs(out, exist_ok=True)
     t_start = time.time()
     print("# %s: %d cases, %g revolutions each, %d workers, runs in %s" % (time.strftime("%FT%TZ", time.gmtime()),
@@ -330,12 +336,11 @@ def main():
         shown = set()
         for dry, wet, *_ in PAIRS:
             for c in (dry, wet):
-                if stats.get(c) and c not in shown:
+                png = os.path.join(segments(runs, c)[-1], "drum.png") if stats.get(c) else ""
+                if stats.get(c) and c not in shown and os.path.exists(png):  # (a carried run keeps no picture)
                     shown.add(c)
-                    segs = segments(runs, c)
                     tiles.append("%s %s, %.1f rev, IS %.3f=%s" % (c, "dry" if c == dry else "wet", stats[c]["window"][1],
-                                                                  stats[c]["mean"],
-                                                        os.path.join(segs[-1], "drum.png")))
+                                                                  stats[c]["mean"], png))
         if tiles:
             subprocess.run([fig, "montage", os.path.join(out, "end_states.png"), "--columns", "2", "--tile-width", "420", "--title",
                             "End states (as fig. 21): dry | wet; IS = eq. 6.11 over the last half"] + tiles, check=True)
