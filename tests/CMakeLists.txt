@@ -32,6 +32,12 @@ if(Python3_Interpreter_FOUND)
                    --dem $<TARGET_FILE:dem> --figure $<TARGET_FILE:dem_figure>
                    --runs ${CMAKE_CURRENT_BINARY_DIR}/science_quick --out ${CMAKE_CURRENT_BINARY_DIR}/science_quick/results)
   set_tests_properties(science.tumbler_study_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 900)
+  # A study's run carried between machines (bench/science/run_state.py): stopped by SIGTERM, saved,
+  # restored into an empty runs directory and resumed, it must end byte for byte as the uninterrupted run.
+  add_test(NAME science.run_state_roundtrip
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/science/check_run_state.py
+                   --dem $<TARGET_FILE:dem> --work ${CMAKE_CURRENT_BINARY_DIR}/run_state_roundtrip)
+  set_tests_properties(science.run_state_roundtrip PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 300)
   # The shear-cell study in quick mode (bench/science/shear_study.py): every case 0.05 s of shearing; fails
   # when a run fails, a pair is missing from the table or a figure is missing.
   add_test(NAME science.shear_study_quick

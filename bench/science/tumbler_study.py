@@ -50,7 +50,7 @@ STIFF = ["species.0.youngs_modulus=4.0e7", "species.1.youngs_modulus=4.0e7", "wa
          "species.0.yield_stress=1.18e6", "species.1.yield_stress=1.18e6"]
 # The "-D60" pair repeats 6.8a/b in a 60 mm drum (30 large diameters instead of 20, 2969 particles) at the
 # same Froude number (rpm 14 sqrt(40/60)), the series and snapshots at the same fractions of a revolution,
-# for 6 revolutions: is the wet bed's slumping (and the sign of the change) a drum-size effect?
+# 8 revolutions as the 40 mm pairs: is the wet bed's slumping (and the sign of the change) a drum-size effect?
 D60 = ["tumbler.diameter=0.06", "tumbler.rpm=11.431", "run.series_interval=0.13122",
        "run.snapshot_interval=0.65611"]
 CASES = {
@@ -60,14 +60,13 @@ CASES = {
     "6.8d": ("tumbler_6.8d.toml", [], None),
     "6.8a-E4": ("tumbler_6.8a.toml", STIFF, 2.0),
     "6.8b-E4": ("tumbler_6.8b.toml", STIFF, 2.0),
-    "6.8a-D60": ("tumbler_6.8a.toml", D60, 6.0),
-    "6.8b-D60": ("tumbler_6.8b.toml", D60, 6.0),
+    "6.8a-D60": ("tumbler_6.8a.toml", D60, None),
+    "6.8b-D60": ("tumbler_6.8b.toml", D60, None),
 }
 # (dry, wet, the source's IS dry, IS wet, change %, only the first N revolutions or None)
 PAIRS = [("6.8a", "6.8b", 0.39, 0.30, 23.0, None), ("6.8c", "6.8d", 0.25, 0.33, -29.0, None),
          ("6.8a", "6.8b", 0.39, 0.30, 23.0, 2.0), ("6.8a-E4", "6.8b-E4", 0.39, 0.30, 23.0, 2.0),
-         ("6.8a", "6.8b", 0.39, 0.30, 23.0, 4.0), ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, 4.0),
-         ("6.8a", "6.8b", 0.39, 0.30, 23.0, 6.0), ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, 6.0)]
+         ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, None), ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, 2.0)]
 
 
 def segments(runs, case):
@@ -114,21 +113,22 @@ def finished(runs, case):
 
 
 def read_series(runs, case, upto=None, column="is_li"):
-    """revolutions and `column` over all segments (a resumed segment repeats no earlier row), up to `upto`.
+    """revolutions and `column` over all segments, up to `upto`. A resumed segment repeats no earlier row, and
+    its first row (the state at the checkpoint, off the series cadence) is left out, as in shear_study.
     A case without runs here (a new machine) is read from its committed is_<case>.csv, where that has the
     column (the files of before 2026-12-18 carry is_li only)."""
     rev, isl = [], []
     files = [os.path.join(d, "series.csv") for d in segments(runs, case)]
     if not files and os.path.exists(os.path.join(COMMITTED, "is_%s.csv" % case)):
         files = [os.path.join(COMMITTED, "is_%s.csv" % case)]
-    for path in files:
+    for seg, path in enumerate(files):
         with open(path) as f:
             if column not in (csv.DictReader(f).fieldnames or []):
                 return [], []
             f.seek(0)
-            for row in csv.DictReader(f):
+            for n, row in enumerate(csv.DictReader(f)):
                 x = float(row["revolutions"])
-                if (rev and x <= rev[-1]) or (upto is not None and x > upto + 1e-9):
+                if (seg > 0 and n == 0) or (rev and x <= rev[-1]) or (upto is not None and x > upto + 1e-9):
                     continue
                 rev.append(x)
                 isl.append(float(row[column]))
