@@ -153,11 +153,12 @@ def settle_time(runs, case):
     return s["simulated_time"] - s["sheared_time"]
 
 
-def read_columns(runs, case):
+def read_columns(runs, case, t0=None):
     """Sheared time and every series column over all segments, only the rows while shearing. A resumed
     segment repeats no earlier row, and its first row (the state at the checkpoint, off the series
-    cadence, its stresses the mean over one step) is left out."""
-    t0 = settle_time(runs, case)
+    cadence, its stresses the mean over one step) is left out. t0: the settling time (default: from
+    the finished run's summary.json)."""
+    t0 = settle_time(runs, case) if t0 is None else t0
     cols, last = {}, None
     for seg, d in enumerate(segments(runs, case)):
         with open(os.path.join(d, "series.csv")) as f:
