@@ -53,6 +53,9 @@ STIFF = ["species.0.youngs_modulus=4.0e7", "species.1.youngs_modulus=4.0e7", "wa
 # 8 revolutions as the 40 mm pairs: is the wet bed's slumping (and the sign of the change) a drum-size effect?
 D60 = ["tumbler.diameter=0.06", "tumbler.rpm=11.431", "run.series_interval=0.13122",
        "run.snapshot_interval=0.65611"]
+# The "-NV" case repeats 6.8b with the viscous force a million times weaker (lubrication.viscosity 1e-9 Pa s:
+# the table must stay named, the value > 0) for 2 revolutions: is it the viscous force that slows the wet mixing?
+NV = ["lubrication.viscosity=1e-9"]
 CASES = {
     "6.8a": ("tumbler_6.8a.toml", [], None),
     "6.8b": ("tumbler_6.8b.toml", [], None),
@@ -62,11 +65,13 @@ CASES = {
     "6.8b-E4": ("tumbler_6.8b.toml", STIFF, 2.0),
     "6.8a-D60": ("tumbler_6.8a.toml", D60, None),
     "6.8b-D60": ("tumbler_6.8b.toml", D60, None),
+    "6.8b-NV": ("tumbler_6.8b.toml", NV, 2.0),
 }
 # (dry, wet, the source's IS dry, IS wet, change %, only the first N revolutions or None)
 PAIRS = [("6.8a", "6.8b", 0.39, 0.30, 23.0, None), ("6.8c", "6.8d", 0.25, 0.33, -29.0, None),
          ("6.8a", "6.8b", 0.39, 0.30, 23.0, 2.0), ("6.8a-E4", "6.8b-E4", 0.39, 0.30, 23.0, 2.0),
-         ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, None), ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, 2.0)]
+         ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, None), ("6.8a-D60", "6.8b-D60", 0.39, 0.30, 23.0, 2.0),
+         ("6.8a", "6.8b-NV", 0.39, 0.30, 23.0, 2.0)]
 
 
 def segments(runs, case):
