@@ -96,8 +96,12 @@ def apply(a, root, runs, cases):
     """--save-state: save the cases and return True (the study exits); --state: restore the cases the runs
     directory lacks and return False."""
     if a.save_state:
-        commit = subprocess.run(["git", "-C", root, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
-        saved = save(runs, cases, a.save_state, os.path.relpath(a.dem, root), commit.stdout.strip())
+        # The commit whose binary wrote the checkpoints: a pinned binary's folder (runs/science/bin/<commit>/),
+        # else the checkout's HEAD.
+        pinned = os.path.basename(os.path.dirname(os.path.abspath(a.dem)))
+        commit = pinned if len(pinned) >= 7 and all(ch in "0123456789abcdef" for ch in pinned) else subprocess.run(
+            ["git", "-C", root, "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+        saved = save(runs, cases, a.save_state, os.path.relpath(a.dem, root), commit)
         for c, v in sorted(saved.items()):
             if c in cases:
                 print("  %-10s %d segment(s), %s s simulated%s" % (c, v["segments"], v["simulated_time_s"],
