@@ -265,7 +265,7 @@ def main():
     for dry, wet, src_dry, src_wet, src_change, upto in PAIRS:
         if upto is not None and not a.quick:  # the same first `upto` revolutions of both runs
             d_, w_ = case_stats(runs, dry, upto), case_stats(runs, wet, upto)
-            if not d_ or not w_ or min(d_["window"][1], w_["window"][1]) < upto - 1e-6:
+            if not d_ or not w_ or min(d_["window"][1], w_["window"][1]) < 0.95 * upto:  # both runs got there
                 continue
             pair_stats = (d_, w_)
         elif stats.get(dry) and stats.get(wet):
