@@ -51,7 +51,7 @@ def save(runs, cases, state, binary, commit):
                 src = os.path.join(d, name)
                 if os.path.isfile(src) and name.endswith(KEEP_EXT) and os.path.getsize(src) <= KEEP_MAX_BYTES:
                     shutil.copy2(src, dst)
-            if k == last and not done:
+            if k == last and os.path.exists(os.path.join(d, "checkpoint.h5")):  # (a finished run: to extend it)
                 shutil.copy2(os.path.join(d, "checkpoint.h5"), dst)
         t_end = last_time(segs[:last + 1])
         info[c] = {"saved_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "binary": binary,
