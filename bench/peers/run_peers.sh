@@ -33,7 +33,7 @@ while [ $# -gt 0 ]; do
     --skip-check) CHECK=0 ;;
     --skip-speed) SPEED=0 ;;
     --cores) CORES=$2; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "run_peers.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
