@@ -16,7 +16,7 @@ import shutil
 import subprocess
 import time
 
-from tumbler_study import segments
+from tumbler_study import finished, segments
 
 KEEP_EXT = (".csv", ".json", ".txt")
 KEEP_MAX_BYTES = 4 << 20
@@ -38,7 +38,7 @@ def save(runs, cases, state, binary, commit):
             info = json.load(f)
     for c in cases:
         segs = segments(runs, c)
-        done = bool(segs) and os.path.exists(os.path.join(segs[-1], "summary.json"))
+        done = finished(runs, c)
         last = len(segs) - 1 if done else newest_checkpoint(segs)
         if last is None:
             continue

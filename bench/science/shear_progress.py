@@ -27,8 +27,7 @@ import shear_study as ss  # noqa: E402
 
 
 def settle_of(runs, case):
-    segs = ss.segments(runs, case)
-    if segs and os.path.exists(os.path.join(segs[-1], "summary.json")):
+    if ss.finished(runs, case):
         return ss.settle_time(runs, case)
     scene, sets, *_ = ss.CASES[case]
     with open(os.path.join(ss.SCENES, scene), "rb") as f:

@@ -62,7 +62,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from tumbler_study import segments, window_stats  # noqa: E402  (the same resume layout and statistics)
+from tumbler_study import finished, segments, window_stats  # noqa: E402  (the same resume layout and statistics)
 import bracket  # noqa: E402
 import run_state  # noqa: E402
 
@@ -294,7 +294,7 @@ def main():
     # --state) must not overwrite them with fewer: its results go to OUT/partial/ instead.
     prev = os.path.join(out, "cases.csv")
     if not a.quick and a.out is None and os.path.exists(prev):
-        have = {c for c in CASES if segments(runs, c) and os.path.exists(os.path.join(segments(runs, c)[-1], "summary.json"))}
+        have = {c for c in CASES if finished(runs, c)}
         lost = sorted({r["case"] for r in csv.DictReader(open(prev))} - have)
         if lost:
             out = os.path.join(out, "partial")
