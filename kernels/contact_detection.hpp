@@ -336,6 +336,13 @@ struct ContactDetector {
   bool needsRebuild(const Particles<memory_space>& p, const Domain& dom) const {
     return builds == 0 || p.n != buf[cur].list.n_particles || maxDisplacement(p, dom) > 0.5 * skin;
   }
+  /// Whether the rebuild test can take a displacement measured elsewhere (kickDriftDisplacement
+  /// in kernels/integrate.hpp): a list exists, for these n particles. Then needsRebuild(p, dom) is
+  /// exactly needsRebuildAfter(maxDisplacement(p, dom)).
+  bool tracks(const Particles<memory_space>& p) const {
+    return builds > 0 && p.n == buf[cur].list.n_particles && buf[cur].x_ref.extent(0) >= size_t(p.n);
+  }
+  bool needsRebuildAfter(double max_displacement) const { return max_displacement > 0.5 * skin; }
 };
 
 /// Test oracle: all-pairs O(n^2) search on the host with the same predicate; same layout.

@@ -15,6 +15,7 @@
 #include "dem/particles.hpp"
 #include "dem/walls.hpp"
 #include "kernels/effects.hpp"
+#include "kernels/guards.hpp"
 #include "kernels/pair_geometry.hpp"
 
 namespace dem {
@@ -187,20 +188,37 @@ KOKKOS_INLINE_FUNCTION ContactState wallState(const WallContact& wc, real r, rea
 /// a plane wall), applied at the contact point x_i + a n.
 constexpr int wall_load_columns = 4;
 
-/// Pass 2: gather slot forces, add wall contacts and gravity, write p.f and p.t.
+/// What the gather also does for each particle once its force and torque are summed, in the same
+/// pass: the end of an ordinary step (Simulation::step), so that the second kick and the
+/// per-particle guard do not each re-read every particle in passes of their own. The arithmetic
+/// is that of kick() (kernels/integrate.hpp) and the test that of firstBadParticle()
+/// (kernels/guards.hpp), so a run is bitwise the same with or without the fusion
+/// (tests/test_fused_step.cpp). Default: neither, a plain force pass.
+struct GatherTail {
+  bool kick = false;   ///< v += (dt/2) F/m, w += (dt/2) T/I
+  bool guard = false;  ///< find the first particle that is non-finite, out of the box or through a wall (after the kick)
+  Domain dom{};
+  real escape_fraction = 0;
+};
+
+/// Pass 2: gather slot forces, add wall contacts and gravity, write p.f and p.t; then what `tail`
+/// asks for. Returns the first particle the guard rejects, or -1 (also without a guard).
 /// With `record_walls` (a uniform branch, off on ordinary steps) the wall loads of particle i are
 /// also written to row i of `wall_load` (n x wall_load_columns * walls.count(), wall k at
 /// columns 4k..4k+3): no sums here, the host adds the rows in particle-id order.
 template <bool kEffects, class Exec, class Model>
-void gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
+index_t gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
                   const ContactList<typename Exec::memory_space>& cl,
                   const SlotForces<typename Exec::memory_space>& sf, const WallSet& walls,
                   const MaterialTable<typename Exec::memory_space>& mat, const Model& model,
                   const Vec3 gravity, real dt,
                   const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
                   const Kokkos::View<real**, typename Exec::memory_space>& wall_load,
-                  const bool record_walls, const EffectPasses<typename Exec::memory_space>& fx) {
+                  const bool record_walls, const EffectPasses<typename Exec::memory_space>& fx,
+                  const GatherTail& tail) {
   const auto pt = p;
+  const GatherTail tl = tail;
+  const real half_dt = real(0.5) * dt;  // as kick()
   const auto wl = wall_load;
   const auto off = cl.offsets, troff = cl.tr_offsets, trs = cl.tr_slots;
   const auto of = sf.f, oti = sf.ti, otj = sf.tj;
@@ -209,8 +227,9 @@ void gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
   const int nw = walls.count();
   [[maybe_unused]] const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
   const auto eff = fx;
-  Kokkos::parallel_for(
-      "dem::Forces::gather", Kokkos::RangePolicy<Exec>(0, p.n), KOKKOS_LAMBDA(const index_t i) {
+  index_t bad = p.n;
+  Kokkos::parallel_reduce(
+      "dem::Forces::gather", Kokkos::RangePolicy<Exec>(0, p.n), KOKKOS_LAMBDA(const index_t i, index_t& first_bad) {
         Vec3 F = zero3(), T = zero3();
         for (index_t s = off(i); s < off(i + 1); ++s) {
           F += load3(of, s);
@@ -228,8 +247,10 @@ void gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
         // Every wall has the wall material: whether a named effect acts at a wall is per particle.
         [[maybe_unused]] const bool wall_cohesive =
             kEffects && cohesive && eff.cohesion.range(PairInfo{si, mt.wall(), r, real(0)}) > real(0);
+        bool walls_ok = true;
         for (int k = 0; k < nw; ++k) {
           const WallContact wc = walls.contact(k, xi, r);
+          walls_ok = walls_ok & notThroughWall(wc.overlap, r, tl.escape_fraction);
           real a;
           const ContactState c = wallState(wc, r, m, v, w, dt, a);
           typename Model::History hs;
@@ -273,25 +294,36 @@ void gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
         F += m * gravity;
         store3(pt.f, i, F);
         store3(pt.t, i, T);
-      });
+        if (tl.kick) {
+          const real im = real(1) / m, iI = real(1) / pt.inertia(i);
+          const Vec3 v1 = {v.x + half_dt * F.x * im, v.y + half_dt * F.y * im, v.z + half_dt * F.z * im};
+          const Vec3 w1 = {w.x + half_dt * T.x * iI, w.y + half_dt * T.y * iI, w.z + half_dt * T.z * iI};
+          store3(pt.v, i, v1);
+          store3(pt.w, i, w1);
+          if (tl.guard && !(finiteAndInBox(xi, v1, w1, F, T, tl.dom) & walls_ok) && i < first_bad) first_bad = i;
+        }
+      },
+      Kokkos::Min<index_t>(bad));
+  return bad < p.n ? bad : -1;
 }
 
 template <class Exec, class Model>
-void gatherForces(const Particles<typename Exec::memory_space>& p,
+index_t gatherForces(const Particles<typename Exec::memory_space>& p,
                   const ContactList<typename Exec::memory_space>& cl,
                   const SlotForces<typename Exec::memory_space>& sf, const WallSet& walls,
                   const MaterialTable<typename Exec::memory_space>& mat, const Model& model,
                   const Vec3 gravity, real dt,
                   const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
                   const Kokkos::View<real**, typename Exec::memory_space>& wall_load = {},
-                  const bool record_walls = false, const EffectPasses<typename Exec::memory_space>& fx = {}) {
+                  const bool record_walls = false, const EffectPasses<typename Exec::memory_space>& fx = {},
+                  const GatherTail& tail = {}) {
 #if !defined(DEM_DRY_ONLY)
-  if (fx.cohesion.any() || fx.rolling.any()) {
-    gatherForcesImpl<true, Exec>(p, cl, sf, walls, mat, model, gravity, dt, wall_hist, wall_load, record_walls, fx);
-    return;
-  }
+  if (fx.cohesion.any() || fx.rolling.any())
+    return gatherForcesImpl<true, Exec>(p, cl, sf, walls, mat, model, gravity, dt, wall_hist, wall_load, record_walls,
+                                        fx, tail);
 #endif
-  gatherForcesImpl<false, Exec>(p, cl, sf, walls, mat, model, gravity, dt, wall_hist, wall_load, record_walls, fx);
+  return gatherForcesImpl<false, Exec>(p, cl, sf, walls, mat, model, gravity, dt, wall_hist, wall_load, record_walls,
+                                       fx, tail);
 }
 
 }  // namespace dem

@@ -12,8 +12,32 @@
 
 namespace dem {
 
+/// The per-particle guard's test apart from the walls: every component of x, v, w, f and t is
+/// finite and, on a non-periodic axis, x lies inside the domain. 0 * q is 0 for every finite q
+/// and NaN for an infinite or NaN one, so one sum of such products tests all fifteen components
+/// without a branch (no overflow: each term is 0).
+KOKKOS_FORCEINLINE_FUNCTION bool finiteAndInBox(const double x[3], const Vec3 v, const Vec3 w, const Vec3 f,
+                                                const Vec3 t, const Domain& dom) {
+  double z = 0;
+  bool in_box = true;
+  const real vk[3] = {v.x, v.y, v.z}, wk[3] = {w.x, w.y, w.z}, fk[3] = {f.x, f.y, f.z}, tk[3] = {t.x, t.y, t.z};
+  for (int k = 0; k < 3; ++k) {
+    z += 0.0 * x[k] + 0.0 * double(vk[k]) + 0.0 * double(wk[k]) + 0.0 * double(fk[k]) + 0.0 * double(tk[k]);
+    in_box = in_box & (dom.periodic[k] | ((x[k] >= dom.lo[k]) & (x[k] <= dom.hi[k])));
+  }
+  return (z == 0.0) & in_box;
+}
+
+/// The wall part of the per-particle guard: a particle of radius r whose overlap with a wall is
+/// more than (1 + escape_fraction) r has its centre beyond the wall by escape_fraction r.
+KOKKOS_FORCEINLINE_FUNCTION bool notThroughWall(real overlap, real r, real escape_fraction) {
+  return overlap <= (real(1) + escape_fraction) * r;
+}
+
 /// First particle (lowest index) with a non-finite x, v, w, f or t, or outside the domain on a
 /// non-periodic axis, or beyond `escape_fraction` of its radius through a wall; -1 if none.
+/// The same test runs fused into the force gather on ordinary steps (kernels/forces.hpp,
+/// GatherTail); this pass serves the steps that cannot fuse it (rigid bodies) and the tests.
 template <class Exec>
 index_t firstBadParticle(const Particles<typename Exec::memory_space>& p, const Domain& dom, const WallSet& walls,
                          real escape_fraction) {
@@ -24,21 +48,11 @@ index_t firstBadParticle(const Particles<typename Exec::memory_space>& p, const 
   Kokkos::parallel_reduce(
       "dem::Guards::particles", Kokkos::RangePolicy<Exec>(0, n),
       KOKKOS_LAMBDA(const index_t i, index_t& m) {
-        // 0 * q is 0 for every finite q and NaN for an infinite or NaN one, so one sum of such
-        // products tests all fifteen components without a branch (no overflow: each term is 0).
-        double z = 0;
-        bool in_box = true;
-        for (int k = 0; k < 3; ++k) {
-          const double xk = pt.x(i, k);
-          z += 0.0 * xk + 0.0 * double(pt.v(i, k)) + 0.0 * double(pt.w(i, k)) + 0.0 * double(pt.f(i, k)) +
-               0.0 * double(pt.t(i, k));
-          in_box = in_box & (dom.periodic[k] | ((xk >= dom.lo[k]) & (xk <= dom.hi[k])));
-        }
-        bool ok = (z == 0.0) & in_box;
+        const double xi[3] = {pt.x(i, 0), pt.x(i, 1), pt.x(i, 2)};
+        bool ok = finiteAndInBox(xi, load3(pt.v, i), load3(pt.w, i), load3(pt.f, i), load3(pt.t, i), dom);
         if (ok && nw > 0) {
-          const double xi[3] = {pt.x(i, 0), pt.x(i, 1), pt.x(i, 2)};
           const real r = pt.radius(i);
-          for (int w = 0; w < nw; ++w) ok = ok && walls.contact(w, xi, r).overlap <= (real(1) + escape_fraction) * r;
+          for (int w = 0; w < nw; ++w) ok = ok && notThroughWall(walls.contact(w, xi, r).overlap, r, escape_fraction);
         }
         if (!ok && i < m) m = i;
       },

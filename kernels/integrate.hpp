@@ -3,9 +3,11 @@
 // isotropic, so dw/dt = T / I.
 #pragma once
 #include <Kokkos_Core.hpp>
+#include <cmath>
 
 #include "dem/bodies.hpp"
 #include "dem/particles.hpp"
+#include "kernels/contact_detection.hpp"
 
 namespace dem {
 
@@ -24,6 +26,38 @@ void kickDrift(const Particles<typename Exec::memory_space>& p, real dt) {
       });
 }
 
+/// kickDrift() and, in the same pass, the neighbour list's rebuild test: the largest displacement
+/// since the last build (x_ref, minimum image), as maxDisplacement() measures it. The arithmetic
+/// of both, so the same bits and the same rebuild decision without a pass of its own (the fused
+/// step, SimulationParams::fuse_particle_passes). x_ref must hold p.n rows.
+template <class Exec>
+double kickDriftDisplacement(const Particles<typename Exec::memory_space>& p, real dt,
+                             const Kokkos::View<double* [3], typename Exec::memory_space>& x_ref, const Domain& dom) {
+  const auto pt = p;
+  const auto xr = x_ref;
+  const real h = real(0.5) * dt;
+  const MinImage img(dom);
+  double m2 = 0;
+  Kokkos::parallel_reduce(
+      "dem::Integrate::kickDrift+displacement", Kokkos::RangePolicy<Exec>(0, p.n),
+      KOKKOS_LAMBDA(const index_t i, double& m) {
+        const real im = real(1) / pt.mass(i), iI = real(1) / pt.inertia(i);
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          pt.v(i, k) += h * pt.f(i, k) * im;
+          pt.w(i, k) += h * pt.t(i, k) * iI;
+          pt.x(i, k) += double(dt) * double(pt.v(i, k));
+          const double d = img(k, pt.x(i, k) - xr(i, k));
+          d2 += d * d;
+        }
+        if (d2 > m) m = d2;
+      },
+      Kokkos::Max<double>(m2));
+  return std::sqrt(m2);
+}
+
+/// The second kick. Ordinary steps apply it inside the force gather instead (kernels/forces.hpp,
+/// GatherTail: the same arithmetic); this pass serves steps with rigid bodies and the tests.
 template <class Exec>
 void kick(const Particles<typename Exec::memory_space>& p, real dt) {
   const auto pt = p;

@@ -4,14 +4,20 @@
 // One steady_clock read per phase, ~20 ns, against a step of 1e5-1e6 ns in a tumbler.
 //
 // Phases (src/simulation.hpp, Simulation::step):
-//   integrate   the two velocity-Verlet kicks and the drift, the lid body, the walls' motion
-//   detection   the rebuild test every step; on a rebuild, periodic wrap, cell binning, pair detection
+//   integrate   the two velocity-Verlet kicks and the drift, the lid body, the walls' motion (on
+//               an ordinary step the first kick-drift also measures the rebuild test's
+//               displacement, and the second kick runs inside the gather: fused passes,
+//               SimulationParams::fuse_particle_passes)
+//   detection   the rebuild test (its own pass only where it is not fused); on a rebuild, periodic
+//               wrap, cell binning, pair detection
 //   remap       on a rebuild: the reorder by cell and the carrying over of contact and wall history
 //   pair_pass   the pair kernel (laws and effects of every listed pair, one force per slot)
 //   gather      the per-particle sum of the slot forces, gravity and every wall (walls are evaluated
-//               inside the gather, so they are not a phase of their own)
+//               inside the gather, so they are not a phase of their own); fused, also the second
+//               kick and the per-particle guard
 //   liquid      conserved liquid's exchange between films and bridges (zero without it)
-//   guards      the runtime checks (non-finite, escape, overlap)
+//   guards      the overlap guard (every guard_every steps) and the per-particle guard where it is
+//               not fused into the gather
 #pragma once
 #include <array>
 #include <chrono>

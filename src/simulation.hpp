@@ -61,6 +61,11 @@ struct SimulationParams {
   double escape_fraction = 0.5;       ///< guard: centre this x radius beyond a wall or the box
   int guard_every = 10;               ///< steps between overlap guards (particle guards: every step)
   bool guards = true;                 ///< runtime guards on (the default; off only to measure their cost)
+  /// Fewer passes over the particles per step, bitwise the same as the separate passes: the
+  /// neighbour list's displacement test inside the first kick-drift (kickDriftDisplacement), the
+  /// second kick and the per-particle guard inside the force gather (GatherTail). Off: the
+  /// separate passes, for the tests that show the identity and to measure the fusion.
+  bool fuse_particle_passes = true;
   BodyParams bodies{};                ///< rigid bodies (shear cell); none by default
 };
 
@@ -155,29 +160,37 @@ class Simulation {
   void step() {
     const bool rec = record_walls_ || has_bodies_;
     clock_.start();
+    double displacement = -1;  // measured by the fused kick-drift, else by the rebuild test's own pass
     if (has_bodies_) {
       lid_.halfKick(prm_.dt, time_, walls_);
       kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/true);
+    } else if (prm_.fuse_particle_passes && det_.tracks(p_)) {
+      displacement = kickDriftDisplacement<Exec>(p_, real(prm_.dt), det_.xRef(), dom_);
     } else {
       kickDrift<Exec>(p_, real(prm_.dt));
     }
     advanceWalls();
     clock_.lap(exec_, Phase::Integrate);
-    if (det_.needsRebuild(p_, dom_)) rebuild(false);
+    if (displacement >= 0 ? det_.needsRebuildAfter(displacement) : det_.needsRebuild(p_, dom_)) rebuild(false);
     clock_.lap(exec_, Phase::Detection);
-    computeForces(rec);
+    // Without bodies the second kick and the per-particle guard run inside the gather (one pass
+    // over the particles instead of three: SimulationParams::fuse_particle_passes); with bodies the
+    // lid's motion, which the kick needs, comes from the wall loads of the whole gather, so they
+    // stay separate passes.
+    const bool fuse = prm_.fuse_particle_passes && !has_bodies_;
+    const index_t fused_bad = computeForces(rec, fuse);
     if (has_bodies_) {
       lid_.update(p_, wall_load_, walls_, prm_.gravity, time_ + prm_.dt);
       lid_.halfKick(prm_.dt, time_, walls_);
       kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/false);
-    } else {
+    } else if (!fuse) {
       kick<Exec>(p_, real(prm_.dt));
     }
     time_ += prm_.dt;
     ++step_;
     if (rec) loads_step_ = step_;
     clock_.lap(exec_, Phase::Integrate);
-    checkGuards();
+    checkGuards(fuse, fused_bad);
     clock_.lap(exec_, Phase::Guards);
     clock_.stop();
   }
@@ -221,9 +234,11 @@ class Simulation {
 
   /// Throws GuardError when the state is non-finite, a particle has escaped, or (every
   /// guard_every steps) a contact is deeper than max_overlap_fraction of the smaller radius.
-  void checkGuards() const {
+  /// `fused`: the per-particle guard ran inside this step's gather and found `fused_bad` (-1:
+  /// none); else it is a pass of its own, here.
+  void checkGuards(bool fused, index_t fused_bad) const {
     if (!prm_.guards) return;
-    const index_t bad = firstBadParticle<Exec>(p_, dom_, walls_, real(prm_.escape_fraction));
+    const index_t bad = fused ? fused_bad : firstBadParticle<Exec>(p_, dom_, walls_, real(prm_.escape_fraction));
     if (bad >= 0) throw GuardError(describeParticle(bad));
     if (prm_.guard_every > 0 && step_ % prm_.guard_every == 0) {
       const index_t s = firstDeepContact<Exec>(p_, cl_, dom_, real(prm_.max_overlap_fraction));
@@ -429,16 +444,20 @@ class Simulation {
       for (int d = 0; d < 3; ++d) walls_.planes[k].point[d] += prm_.dt * walls_.planes[k].velocity[d];
   }
 
-  void computeForces(bool record_walls = false) {
+  /// The force passes; with `fuse_tail` the gather also applies the second kick and, with the
+  /// guards on, returns the first particle the per-particle guard rejects (else -1).
+  index_t computeForces(bool record_walls = false, bool fuse_tail = false) {
     slot_forces_.resize(cl_.n_slots);
     const EffectPasses<mem> fx{coh_, coh_h_.pairs(), coh_h_.walls(), roll_, roll_h_.pairs(), roll_h_.walls()};
     pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_, fx);
     clock_.lap(exec_, Phase::PairPass);
-    gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt), wall_hist_,
-                       wall_load_, record_walls, fx);
+    const GatherTail tail{fuse_tail, fuse_tail && prm_.guards, dom_, real(prm_.escape_fraction)};
+    const index_t bad = gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt),
+                                           wall_hist_, wall_load_, record_walls, fx, tail);
     clock_.lap(exec_, Phase::Gather);
     liquid_.exchange(p_, cl_, coh_h_);
     clock_.lap(exec_, Phase::Liquid);
+    return bad;
   }
 
   /// Host copy of row i of a View (one particle or slot), for messages.

@@ -1,0 +1,155 @@
+// The fused end of a step (kernels/forces.hpp GatherTail, SimulationParams::fuse_particle_passes): the
+// second velocity-Verlet kick and the per-particle guard inside the force gather must give bitwise
+// the same run as the separate kick and guard passes, dry and wet, in a drum and on a floor, on
+// Serial and on the threaded host backend, and the guard must stop the same step with the same
+// message, for a blow-up and for a particle shot through a wall.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "analysis.hpp"
+#include "model_factory.hpp"
+#include "scene.hpp"
+#include "setup_scene.hpp"
+#include "simulation.hpp"
+#include "timestep.hpp"
+
+namespace t_fused_step {  // one namespace per file: the tests compile in unity batches
+
+namespace {
+using namespace dem;
+using TM = Model<ThorntonNormal, MindlinTangential>;
+using HM = Model<HertzNormal, MindlinTangential>;
+
+const std::string kScenes = std::string(DEM_SOURCE_DIR) + "/scenes/";
+const std::vector<std::string> kSmall = {"tumbler.diameter=0.03", "tumbler.fill_fraction=0.35"};
+
+/// Everything that decides the future of a run (Simulation::save), as raw bytes per array.
+template <class Sim>
+Checkpoint saved(const Sim& sim) {
+  Checkpoint c;
+  sim.save(c);
+  return c;
+}
+
+/// The first array and element where two checkpoints differ, or "" when they are bitwise equal.
+std::string firstDifference(const Checkpoint& a, const Checkpoint& b) {
+  for (const auto& [key, va] : a.f64) {
+    const auto it = b.f64.find(key);
+    if (it == b.f64.end()) return key + " missing";
+    const auto& vb = it->second;
+    if (va.size() != vb.size()) return key + " sizes differ";
+    for (size_t q = 0; q < va.size(); ++q)
+      if (std::memcmp(&va[q], &vb[q], sizeof(double)) != 0)
+        return key + "[" + std::to_string(q) + "]: " + std::to_string(va[q]) + " vs " + std::to_string(vb[q]);
+  }
+  for (const auto& [key, va] : a.bytes) {
+    const auto it = b.bytes.find(key);
+    if (it == b.bytes.end()) return key + " missing";
+    if (va != it->second) return key + " differs";
+  }
+  return "";
+}
+
+/// Runs `sc` with and without the fused tail for `steps`, checking every `every` steps.
+template <class Exec, class M = TM>
+void expectSameRun(const Scene& sc, long steps, long every) {
+  const SceneSetup su = setupScene(sc);
+  SimulationParams on = su.params, off = su.params;
+  on.fuse_particle_passes = true;
+  off.fuse_particle_passes = false;
+  const int ns = int(sc.species.size());
+  Simulation<Exec, M> a(su.init, su.domain, su.walls, su.materials, ns, on, buildModel<M>(sc), buildCohesion(sc));
+  Simulation<Exec, M> b(su.init, su.domain, su.walls, su.materials, ns, off, buildModel<M>(sc), buildCohesion(sc));
+  for (long s = 0; s < steps; s += every) {
+    a.run(every);
+    b.run(every);
+    const std::string d = firstDifference(saved(a), saved(b));
+    ASSERT_EQ(d, "") << sc.source << ": fused and separate tails differ after step " << (s + every);
+  }
+  EXPECT_EQ(a.rebuilds(), b.rebuilds());
+  EXPECT_GT(a.rebuilds(), 2) << "the fused rebuild test was not exercised";
+  EXPECT_GT(a.contactCount(), 0);  // the comparison saw contacts, not free flight
+}
+
+TEST(FusedStep, DryDrumIsBitwiseTheSameAsSeparatePasses) {
+  // The default tumbler, small: insertion, settling onto the drum wall, rotation; Thornton's
+  // plastic history and Mindlin's tangential history at pairs and at the wall.
+  expectSameRun<Kokkos::Serial>(loadScene(kScenes + "tumbler.toml", kSmall), 3000, 500);
+}
+
+TEST(FusedStep, WetDrumOnThreadsIsBitwiseTheSameAsSeparatePasses) {
+  // Liquid bridges and lubrication at pairs and at the wall: the gather's effect branch.
+  expectSameRun<Kokkos::DefaultHostExecutionSpace>(loadScene(kScenes + "tumbler_wet.toml", kSmall), 3000, 1000);
+}
+
+TEST(FusedStep, PeriodicBoxIsBitwiseTheSameAsSeparatePasses) {
+  // A compressed bed springing apart in a fully periodic box: the displacement test through the
+  // minimum image, rebuilds and reorders every few dozen steps.
+  expectSameRun<Kokkos::DefaultHostExecutionSpace, HM>(loadScene(kScenes + "box_bed_example.toml", {"box.steps=600"}),
+                                                     600, 100);
+}
+
+/// The guard's message of a run that must fail within `steps`, fused or not ("" if none).
+template <class M>
+std::string guardMessage(const InitialState& init, const Domain& dom, const WallSet& walls,
+                         const std::vector<PairMaterial>& table, SimulationParams prm, bool fuse, long steps) {
+  prm.fuse_particle_passes = fuse;
+  Simulation<Kokkos::Serial, M> sim(init, dom, walls, table, 1, prm);
+  try {
+    sim.run(steps);
+  } catch (const GuardError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+InitialState spheres(const std::vector<std::array<double, 6>>& xv, double R, double rho) {
+  InitialState s;
+  for (const auto& b : xv) {
+    for (int k = 0; k < 3; ++k) s.x.push_back(b[size_t(k)]);
+    for (int k = 0; k < 3; ++k) s.v.push_back(b[size_t(3 + k)]);
+    for (int k = 0; k < 3; ++k) s.w.push_back(0.0);
+    s.radius.push_back(R);
+    s.density.push_back(rho);
+    s.species.push_back(0);
+  }
+  return s;
+}
+
+TEST(FusedStep, GuardStopsTheSameStepWithTheSameMessage) {
+  const double R = 1e-3, rho = 2500;
+  const BodyMaterial mat{1e8, 0.3, 0.3, 0};
+  const std::vector<PairMaterial> table(4, combine(mat, mat));
+  WallSet floor;
+  floor.n_planes = 1;
+  floor.planes[0] = PlaneWall{{0, 0, 0}, {0, 1, 0}, {0, 0, 0}};  // y = 0, normal up
+  Domain dom;
+  for (int k = 0; k < 3; ++k) { dom.lo[k] = -1; dom.hi[k] = 1; }
+  // 1. A blow-up: two overlapping spheres above the floor, dt 100 x their collision time.
+  SimulationParams prm;
+  prm.dt = 100 * hertzCollisionTime(sphereMass(R, rho) / 2, R / 2, combine(mat, mat).E_star, 1.0);
+  prm.skin = 0.2 * R;
+  const InitialState pair = spheres({{{0, 3 * R, 0, 0, -1, 0}}, {{0.15 * R, 4.8 * R, 0, 0, -1, 0}}}, R, rho);
+  const std::string a = guardMessage<HM>(pair, dom, floor, table, prm, true, 50);
+  ASSERT_FALSE(a.empty()) << "the blow-up was not caught";
+  EXPECT_EQ(a, guardMessage<HM>(pair, dom, floor, table, prm, false, 50));
+  // 2. Through the wall: a sphere 1.5 R above the floor at 100 m/s down, dt 1e-4 s: 10 R per
+  // step, inside the (large) domain, so only the wall part of the guard can catch it.
+  prm.dt = 1e-4;
+  const InitialState shot = spheres({{{0, 1.5 * R, 0, 0, -100, 0}}}, R, rho);
+  const std::string b = guardMessage<HM>(shot, dom, floor, table, prm, true, 5);
+  ASSERT_NE(b.find("left its walls"), std::string::npos) << b;
+  EXPECT_NE(b.find("step 1 "), std::string::npos) << b;
+  EXPECT_EQ(b, guardMessage<HM>(shot, dom, floor, table, prm, false, 5));
+  // 3. No guard, no stop: the same shot with the guards off runs its steps.
+  prm.guards = false;
+  EXPECT_EQ(guardMessage<HM>(shot, dom, floor, table, prm, true, 5), "");
+}
+
+}  // namespace
+
+}  // namespace t_fused_step
