@@ -1,7 +1,8 @@
 // The force passes. Pass 1 runs over contact slots and writes each slot's force on i and the
 // torques on i and j, and the slot's new history; pass 2 (the gather) runs over particles and
 // sums, in a fixed order, the particle's own slots, its transposed slots, its wall contacts and
-// gravity. No atomics: results are bitwise identical for any backend and thread count.
+// gravity, and on an ordinary step also applies the second kick and the per-particle guard
+// (GatherTail). No atomics: results are bitwise identical for any backend and thread count.
 // No physics here: the contact law comes from the Model (include/dem/model.hpp).
 #pragma once
 #include <Kokkos_Core.hpp>

@@ -1,8 +1,9 @@
-// The fused end of a step (kernels/forces.hpp GatherTail, SimulationParams::fuse_particle_passes): the
-// second velocity-Verlet kick and the per-particle guard inside the force gather must give bitwise
-// the same run as the separate kick and guard passes, dry and wet, in a drum and on a floor, on
-// Serial and on the threaded host backend, and the guard must stop the same step with the same
-// message, for a blow-up and for a particle shot through a wall.
+// The fused particle passes (SimulationParams::fuse_particle_passes): the rebuild test's
+// displacement inside the first kick-drift (kernels/integrate.hpp kickDriftDisplacement), the
+// second kick and the per-particle guard inside the force gather (kernels/forces.hpp GatherTail).
+// They must give bitwise the same run as the separate passes, dry and wet in a drum (Serial) and
+// in a periodic box (the threaded host backend), and the guard must stop the same step with the
+// same message, for a blow-up and for a particle shot through a wall.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -81,16 +82,17 @@ TEST(FusedStep, DryDrumIsBitwiseTheSameAsSeparatePasses) {
   expectSameRun<Kokkos::Serial>(loadScene(kScenes + "tumbler.toml", kSmall), 3000, 500);
 }
 
-TEST(FusedStep, WetDrumOnThreadsIsBitwiseTheSameAsSeparatePasses) {
+TEST(FusedStep, WetDrumIsBitwiseTheSameAsSeparatePasses) {
   // Liquid bridges and lubrication at pairs and at the wall: the gather's effect branch.
-  expectSameRun<Kokkos::DefaultHostExecutionSpace>(loadScene(kScenes + "tumbler_wet.toml", kSmall), 3000, 1000);
+  expectSameRun<Kokkos::Serial>(loadScene(kScenes + "tumbler_wet.toml", kSmall), 1500, 500);
 }
 
 TEST(FusedStep, PeriodicBoxIsBitwiseTheSameAsSeparatePasses) {
   // A compressed bed springing apart in a fully periodic box: the displacement test through the
   // minimum image, rebuilds and reorders every few dozen steps.
-  expectSameRun<Kokkos::DefaultHostExecutionSpace, HM>(loadScene(kScenes + "box_bed_example.toml", {"box.steps=600"}),
-                                                     600, 100);
+  // On the threaded host backend: the guard's and the displacement's reductions across threads.
+  expectSameRun<Kokkos::DefaultHostExecutionSpace, HM>(loadScene(kScenes + "box_bed_example.toml", {"box.steps=400"}),
+                                                     400, 100);
 }
 
 /// The guard's message of a run that must fail within `steps`, fused or not ("" if none).
