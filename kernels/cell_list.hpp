@@ -34,6 +34,9 @@ struct CellList {
   double inv_h[3] = {1, 1, 1};
   double len[3] = {1, 1, 1};
   bool periodic[3] = {false, false, false};
+  /// Axes from the fastest- to the slowest-varying in the reorder's visiting order (visitRank):
+  /// by ascending cell count, ties in axis order (x, y, z: the storage order for a cube).
+  int visit_axes[3] = {0, 1, 2};
   View<index_t*> cell_offsets;    ///< [n_cells+1] cell c holds cell_particles(offsets(c)..offsets(c+1)-1)
   View<index_t*> cell_particles;  ///< [n] particle indices, cell-major, ascending inside a cell
   View<index_t*> cell_of;         ///< [n] cell of each particle
@@ -56,6 +59,17 @@ struct CellList {
   }
   KOKKOS_INLINE_FUNCTION index_t cellOf(double x0, double x1, double x2) const {
     return cellIndex(coord(0, x0), coord(1, x1), coord(2, x2));
+  }
+
+  /// Rank of cell c in the order the reorder visits the cells (kernels/reorder.hpp): the axis
+  /// with the most cells varies slowest. Contiguous blocks of particle indices, which is what each
+  /// thread of a host backend takes in every pass, are then slabs across the longest dimension.
+  /// In a drum of 4 cells depth, storage order (z slowest) made each thread's block a slab of the
+  /// thin periodic depth, every particle next to the other thread's (docs/performance.md).
+  KOKKOS_INLINE_FUNCTION index_t visitRank(index_t c) const {
+    const int ci[3] = {int(c % ncell[0]), int((c / ncell[0]) % ncell[1]), int(c / (ncell[0] * ncell[1]))};
+    const int a = visit_axes[0], b = visit_axes[1], d = visit_axes[2];
+    return ci[a] + index_t(ncell[a]) * (ci[b] + index_t(ncell[b]) * ci[d]);
   }
 
   /// Calls f(c2) for each of the (up to) 27 cells around cell c, with periodic wrap; cells
@@ -151,6 +165,13 @@ struct CellList {
     }
     n_cells = total;
     n_particles = n;
+    for (int k = 0; k < 3; ++k) visit_axes[k] = k;
+    for (int a = 1; a < 3; ++a)  // insertion sort by cell count: stable, so ties keep x, y, z
+      for (int q = a; q > 0 && ncell[visit_axes[q - 1]] > ncell[visit_axes[q]]; --q) {
+        const int t = visit_axes[q];
+        visit_axes[q] = visit_axes[q - 1];
+        visit_axes[q - 1] = t;
+      }
     if (cell_count.extent(0) != size_t(n_cells)) {
       cell_count = View<index_t*>("dem::CellList::cell_count", n_cells);
       cell_offsets = View<index_t*>("dem::CellList::cell_offsets", n_cells + 1);

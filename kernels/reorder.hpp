@@ -1,5 +1,7 @@
-// Spatial reorder: renumber particles cell-major (cell id, then current index; this is exactly the
-// cell list's cell_particles order), so neighbours are close in memory. perm(new) = old index.
+// Spatial reorder: renumber particles cell by cell (cells in CellList::visitRank order, the axis
+// with the most cells slowest; inside a cell by current index), so neighbours are close in memory
+// and each thread's contiguous block of indices is a slab across the longest dimension.
+// perm(new) = old index.
 // Every Particles View is permuted row-wise through a reused scratch buffer and copied back, so
 // Views held elsewhere stay valid. The cell list is patched in place (positions are unchanged),
 // so a detection can follow without re-binning. Other per-particle arrays (wall history, ...)
@@ -60,19 +62,40 @@ struct Reorderer {
   View<int*> s_i;
   View<gid_t*> s_g;
   View<index_t*> s_c;
+  View<index_t*> by_rank;  ///< [n_cells] cell visited at rank r
+  View<index_t*> start;    ///< [n_cells + 1] first new index of each cell's particles
 
-  /// perm = cells.cell_particles (cell-major, ascending index inside a cell).
+  /// perm: the cells' particles (ascending index inside a cell), the cells visited in
+  /// CellList::visitRank order (the axis with the most cells slowest).
   void compute(const CellList<Exec>& cells) {
-    const index_t n = cells.n_particles;
+    const index_t n = cells.n_particles, nc = cells.n_cells;
     if (perm.extent(0) != size_t(n)) {
       perm = View<index_t*>(detail::noInit("dem::Reorderer::perm"), n);
       inverse = View<index_t*>(detail::noInit("dem::Reorderer::inverse"), n);
     }
-    const auto p = perm, inv = inverse, cp = cells.cell_particles;
-    Kokkos::parallel_for("dem::Reorderer::compute", Kokkos::RangePolicy<Exec>(0, n).set_chunk_size(256),
-                         KOKKOS_LAMBDA(const index_t k) {
-                           p(k) = cp(k);
-                           inv(cp(k)) = k;
+    if (by_rank.extent(0) != size_t(nc)) {
+      by_rank = View<index_t*>(detail::noInit("dem::Reorderer::by_rank"), nc);
+      start = View<index_t*>(detail::noInit("dem::Reorderer::start"), nc + 1);
+    }
+    using Range = Kokkos::RangePolicy<Exec>;
+    const auto p = perm, inv = inverse, cp = cells.cell_particles, off = cells.cell_offsets;
+    const auto br = by_rank, st = start;
+    const CellList<Exec> cl = cells;
+    Kokkos::parallel_for("dem::Reorderer::rank", Range(0, nc).set_chunk_size(256),
+                         KOKKOS_LAMBDA(const index_t c) { br(cl.visitRank(c)) = c; });
+    Kokkos::parallel_scan("dem::Reorderer::start", Range(0, nc),
+                          KOKKOS_LAMBDA(const index_t r, index_t& upd, const bool final) {
+                            const index_t c = br(r);
+                            if (final) st(c) = upd;
+                            upd += off(c + 1) - off(c);
+                          });
+    Kokkos::parallel_for("dem::Reorderer::compute", Range(0, nc).set_chunk_size(64),
+                         KOKKOS_LAMBDA(const index_t c) {
+                           for (index_t q = off(c); q < off(c + 1); ++q) {
+                             const index_t k = st(c) + (q - off(c));
+                             p(k) = cp(q);
+                             inv(cp(q)) = k;
+                           }
                          });
   }
 
@@ -92,13 +115,14 @@ struct Reorderer {
     Exec().fence();
   }
 
-  /// Renumber the cell list to the new indices (cell k's particles become offsets(c)..).
+  /// Renumber the cell list to the new indices (each cell's particles keep their ascending order).
   void patchCells(CellList<Exec>& cells) {
     const index_t n = cells.n_particles;
     permuteRows<Exec>(cells.cell_of, perm, n, s_c);
     const auto cp = cells.cell_particles;
+    const auto inv = inverse;
     Kokkos::parallel_for("dem::Reorderer::patchCells", Kokkos::RangePolicy<Exec>(0, n).set_chunk_size(256),
-                         KOKKOS_LAMBDA(const index_t k) { cp(k) = k; });
+                         KOKKOS_LAMBDA(const index_t q) { cp(q) = inv(cp(q)); });
     Exec().fence();
   }
 

@@ -270,7 +270,7 @@ TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
     Reorderer<Exec> reo;
     reo.reorder(det.cells, p);
     det.detect(p, d);
-    // Reorder: rows moved by perm, and the new order is cell-major.
+    // Reorder: rows moved by perm, and the new order visits the cells by visitRank.
     for (index_t k = 0; k < p.n; ++k) {
       const index_t o = reo.perm(k);
       EXPECT_EQ(reo.inverse(o), k);
@@ -279,7 +279,7 @@ TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
       EXPECT_EQ(p.radius(k), before.radius(o));
       EXPECT_EQ(p.species(k), before.species(o));
       EXPECT_EQ(p.gid(k), before.gid(o));
-      if (k > 0) { EXPECT_LE(det.cells.cell_of(k - 1), det.cells.cell_of(k)); }
+      if (k > 0) { EXPECT_LE(det.cells.visitRank(det.cells.cell_of(k - 1)), det.cells.visitRank(det.cells.cell_of(k))); }
     }
     // The patched cell list gives the same contacts as a fresh oracle on the reordered state.
     expectSameList(det.list(), bruteForceContactList<Mem>(p.x, p.radius, p.n, d, skin));
@@ -347,6 +347,45 @@ TYPED_TEST(Neighbors, WallHistoryFollowsReorder) {
       EXPECT_EQ(wh(k, w).on, w);
     }
   }
+}
+
+TYPED_TEST(Neighbors, ReorderMakesSlabsAcrossTheLongestAxis) {
+  // A drum-like box: long x and y, a thin periodic depth z of 3 cells. The reorder must number
+  // the particles along the axis with the most cells (y: 11 cells against x's 9 and z's 3), so
+  // that two contiguous halves of the indices (what two threads take in every pass) meet in one
+  // plane across y, not in the thin depth where every particle borders the other half.
+  using Exec = TypeParam;
+  Domain d;
+  const double len[3] = {20.0, 25.0, 6.5};
+  for (int k = 0; k < 3; ++k) { d.lo[k] = 0; d.hi[k] = len[k]; }
+  d.periodic[0] = d.periodic[2] = true;
+  HostP p = makePacking(d, 17, 1500);
+  ContactDetector<Exec> det(0.1);
+  det.buildCells(p, d);
+  const auto& c = det.cells;
+  ASSERT_EQ(c.ncell[0], 9);
+  ASSERT_EQ(c.ncell[1], 11);
+  ASSERT_EQ(c.ncell[2], 3);
+  EXPECT_EQ(c.visit_axes[0], 2);
+  EXPECT_EQ(c.visit_axes[1], 0);
+  EXPECT_EQ(c.visit_axes[2], 1);
+  Reorderer<Exec> reo;
+  reo.reorder(det.cells, p);
+  int prev = 0, z_first_half[3] = {0, 0, 0};
+  for (index_t k = 0; k < p.n; ++k) {
+    const int cy = c.coord(1, p.x(k, 1));
+    EXPECT_GE(cy, prev) << "index " << k;
+    prev = cy;
+    if (k < p.n / 2) ++z_first_half[c.coord(2, p.x(k, 2))];
+  }
+  for (int z = 0; z < 3; ++z) EXPECT_GT(z_first_half[z], p.n / 12) << "z cell " << z;  // both halves span the depth
+  // The patched cell list still lists each cell's particles in ascending order, and detection
+  // from it equals the oracle.
+  for (index_t q = 0; q < c.n_cells; ++q)
+    for (index_t a = c.cell_offsets(q) + 1; a < c.cell_offsets(q + 1); ++a)
+      EXPECT_LT(c.cell_particles(a - 1), c.cell_particles(a));
+  det.detect(p, d);
+  expectSameList(det.list(), bruteForceContactList<Mem>(p.x, p.radius, p.n, d, 0.1));
 }
 
 // Serial and OpenMP must give identical slot arrays (forces are gathered in slot order).
