@@ -34,7 +34,9 @@ def run_once(binary, args, out):
     if r.returncode != 0:
         sys.exit(f"ab_run: {' '.join(cmd)} failed ({r.returncode}):\n{r.stderr[-2000:]}")
     with open(os.path.join(out, "summary.json")) as f:
-        t = json.load(f)["timing"]
+        s = json.load(f)
+    t = dict(s["timing"])
+    t["particles"] = s["particles"]
     return t
 
 
@@ -83,10 +85,8 @@ def main():
           f"({args.pairs} pairs, {args.backend}, {args.threads} thread(s))")
     for name, v in runs.items():
         med = sorted(v, key=lambda t: t["ns_per_particle_step"])[len(v) // 2]
-        steps = med.get("steps", 0)
-        ph = med.get("phases", {})
-        n = med["loop_seconds"] * 1e9 / med["ns_per_particle_step"] / max(steps, 1) if steps else 0
-        parts = " ".join(f"{k}={p['seconds'] * 1e9 / (steps * n):.1f}" for k, p in ph.items()
+        steps, n = med.get("steps", 0), med["particles"]
+        parts = " ".join(f"{k}={p['seconds'] * 1e9 / (steps * n):.1f}" for k, p in med.get("phases", {}).items()
                          if steps and n and p["seconds"] > 0)
         print(f"  {name} phases (ns per particle-step): {parts}")
     same = all(open(os.path.join(work, f"base-{k}", "final.data"), "rb").read() ==
