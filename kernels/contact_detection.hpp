@@ -1,19 +1,25 @@
-// Contact detection: a half list (i < j by current index) of every pair with
+// Contact detection: a half list of every pair with
 //     |x_j - x_i|_minimum-image < r_i + r_j + skin      (lengths in m)
-// in CSR rows with partners in increasing j, plus `first` per slot and the transposed index
-// (for each j, the slots where it is `second`, in increasing slot order).
+// listed once, in the row of the partner with the smaller global id (gid(i) < gid(j)), in CSR
+// rows with partners by increasing gid, plus `first` per slot and the transposed index (for
+// each j, the slots where it is `second`, by increasing gid of their `first`). Orientation and
+// order depend on the gids alone, not on where the particles are stored: a pair's law is always
+// evaluated from the same side, and each particle's force is summed in the order of its
+// partners' gids, so a run is bitwise the same whatever the storage order (reorders, restarts,
+// later a decomposition into processes: tests/test_storage_order.cpp). Until 2026-12-18 the
+// list was oriented and sorted by current index, which made the sums follow the storage order.
 //
 // One sweep over the 27 neighbour cells (as 9 contiguous row ranges in the interior); each pair's
-// distance is tested once, by its lower index:
-//   sweep: each particle i writes its partners j > i into a fixed-capacity scratch row and
-//          counts them (rows longer than the capacity are swept again in the fill; the capacity
-//          follows the longest row seen, up to 64);
+// distance is tested once, by its lower-gid end:
+//   sweep: each particle i writes its partners (gid(j) > gid(i)) into a fixed-capacity scratch
+//          row and counts them (rows longer than the capacity are swept again in the fill; the
+//          capacity follows the longest row seen, up to 64);
 //   scan:  exclusive parallel_scan -> offsets;
-//   fill:  particle i copies its row, sorted ascending (insertion sort, rows are short), and
+//   fill:  particle i copies its row, sorted by partner gid (insertion sort, rows are short), and
 //          counts each partner j's transposed entry with an atomic increment (an integer count,
 //          so the result does not depend on the order);
 //   transpose: scan of those counts -> tr_offsets; each slot s = (i, j) takes a place in j's
-//          segment with an atomic cursor, then each segment is sorted ascending, so the final
+//          segment with an atomic cursor, then each segment is sorted by gid(first), so the final
 //          transposed index is deterministic whatever order the atomics ran in.
 // (Earlier versions tested every pair from both ends, in two sweeps: 596 ns per particle on the
 // 1e5 bench bed, serial; one-sided tests 440; one sweep with row ranges: see docs/benchmarks.md.)
@@ -29,6 +35,7 @@
 // is x at the last build; then no pair can have closed the skin unseen.
 #pragma once
 #include <Kokkos_Core.hpp>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -70,7 +77,8 @@ struct MinImage {
 };
 
 /// The detection predicate |x_b - x_a|^2 < (r_a + r_b + skin)^2 (minimum image, double), always
-/// evaluated with the smaller index as `a`, so builder and oracle agree bit for bit.
+/// evaluated with the smaller gid as `a`, so builder and oracle agree bit for bit (it is also
+/// symmetric in (a, b): MinImage is an exact odd function).
 struct PairCutoff {
   MinImage img;
   double skin = 0;
@@ -130,11 +138,13 @@ void ContactBuffers<Mem>::sizeSlots(index_t ns) {
   list.tr_slots = Kokkos::subview(tr_cap, sl);
 }
 
-/// Build buf.list from a cell list binned from the same x (cell size >= 2 r_max + skin).
+/// Build buf.list from a cell list binned from the same x (cell size >= 2 r_max + skin); gid:
+/// the particles' global ids (distinct), which orient and order the list.
 template <class Exec>
 void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3], typename Exec::memory_space>& x,
-                    const Kokkos::View<real*, typename Exec::memory_space>& radius, index_t n,
-                    const Domain& dom, double skin, ContactBuffers<typename Exec::memory_space>& buf) {
+                    const Kokkos::View<real*, typename Exec::memory_space>& radius,
+                    const Kokkos::View<gid_t*, typename Exec::memory_space>& gid, index_t n, const Domain& dom,
+                    double skin, ContactBuffers<typename Exec::memory_space>& buf) {
   using Range = Kokkos::RangePolicy<Exec>;
   const int chunk = 64;
   auto& L = buf.list;
@@ -154,12 +164,13 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
   Kokkos::parallel_reduce("dem::detectContacts::sweep", Range(0, n).set_chunk_size(chunk),
                           KOKKOS_LAMBDA(const index_t i, index_t& mx) {
                             const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
+                            const gid_t gi = gid(i);
                             const size_t row = size_t(i) * size_t(cap);
                             index_t up = 0;
                             cl.forEachNeighborRange(cof(i), [&](const index_t q0, const index_t q1) {
                               for (index_t q = q0; q < q1; ++q) {
                                 const index_t j = cp(q);
-                                if (j <= i) continue;  // each pair is tested once, by its lower index
+                                if (gid(j) <= gi) continue;  // each pair is tested once, by its lower gid
                                 const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
                                 if (cut(xi, ri, xj, radius(j))) {
                                   if (up < cap) scr(row + size_t(up)) = j;
@@ -185,21 +196,23 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                            for (index_t a = u0; a < u1; ++a) second(a) = scr(row + size_t(a - u0));
                          } else {  // overflowed its scratch row: sweep again, writing directly
                            const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
+                           const gid_t gi = gid(i);
                            index_t u = u0;
                            cl.forEachNeighborRange(cof(i), [&](const index_t q0, const index_t q1) {
                              for (index_t q = q0; q < q1; ++q) {
                                const index_t j = cp(q);
-                               if (j <= i) continue;
+                               if (gid(j) <= gi) continue;
                                const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
                                if (cut(xi, ri, xj, radius(j))) second(u++) = j;
                              }
                            });
                          }
-                         for (index_t a = u0; a < u1; ++a) {  // insertion sort (rows are short)
+                         for (index_t a = u0; a < u1; ++a) {  // insertion sort by gid (rows are short)
                            first(a) = i;
                            const index_t v = second(a);
+                           const gid_t gv = gid(v);
                            index_t b = a;
-                           for (; b > u0 && second(b - 1) > v; --b) second(b) = second(b - 1);
+                           for (; b > u0 && gid(second(b - 1)) > gv; --b) second(b) = second(b - 1);
                            second(b) = v;
                            Kokkos::atomic_add(&troff(v), index_t(1));  // an integer count: order-free
                          }
@@ -217,12 +230,13 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                          }
                        });
   Kokkos::parallel_for("dem::detectContacts::transpose_sort", Range(0, n).set_chunk_size(chunk),
-                       KOKKOS_LAMBDA(const index_t j) {  // the atomics' order is arbitrary: sort
+                       KOKKOS_LAMBDA(const index_t j) {  // the atomics' order is arbitrary: sort by gid(first)
                          const index_t l0 = troff(j), l1 = troff(j + 1);
                          for (index_t a = l0 + 1; a < l1; ++a) {
                            const index_t v = tr(a);
+                           const gid_t gv = gid(first(v));
                            index_t b = a;
-                           for (; b > l0 && tr(b - 1) > v; --b) tr(b) = tr(b - 1);
+                           for (; b > l0 && gid(first(tr(b - 1))) > gv; --b) tr(b) = tr(b - 1);
                            tr(b) = v;
                          }
                        });
@@ -286,7 +300,7 @@ struct ContactDetector {
   void detect(const Particles<memory_space>& p, const Domain& dom) {
     cur = 1 - cur;
     auto& b = buf[cur];
-    detectContacts<Exec>(cells, p.x, p.radius, p.n, dom, skin + range, b);
+    detectContacts<Exec>(cells, p.x, p.radius, p.gid, p.n, dom, skin + range, b);
     detail::ensureExtent(b.gid, p.n, "dem::ContactDetector::gid");
     detail::ensureExtent(b.x_ref, p.n, "dem::ContactDetector::x_ref");
     Kokkos::deep_copy(Exec(), b.gid, p.gid);
@@ -345,27 +359,36 @@ struct ContactDetector {
   bool needsRebuildAfter(double max_displacement) const { return max_displacement > 0.5 * skin; }
 };
 
-/// Test oracle: all-pairs O(n^2) search on the host with the same predicate; same layout.
+/// Test oracle: all-pairs O(n^2) search on the host with the same predicate; same layout (each
+/// pair in the row of its lower gid, rows and transposed segments by increasing partner gid).
 template <class Mem>
 ContactList<Mem> bruteForceContactList(const Kokkos::View<double* [3], Mem>& x, const Kokkos::View<real*, Mem>& radius,
-                                       index_t n, const Domain& dom, double skin) {
+                                       const Kokkos::View<gid_t*, Mem>& gid, index_t n, const Domain& dom,
+                                       double skin) {
   auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), x);
   auto hr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), radius);
+  auto hg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), gid);
   std::vector<index_t> off(n + 1, 0), first, second;
   std::vector<std::vector<index_t>> tr(n);
   const PairCutoff cut{MinImage(dom), skin};
   for (index_t i = 0; i < n; ++i) {
+    std::vector<std::pair<gid_t, index_t>> row;
     const double xi[3] = {hx(i, 0), hx(i, 1), hx(i, 2)};
-    for (index_t j = i + 1; j < n; ++j) {
+    for (index_t j = 0; j < n; ++j) {
+      if (hg(j) <= hg(i)) continue;
       const double xj[3] = {hx(j, 0), hx(j, 1), hx(j, 2)};
-      if (cut(xi, hr(i), xj, hr(j))) {
-        tr[j].push_back(index_t(second.size()));
-        first.push_back(i);
-        second.push_back(j);
-      }
+      if (cut(xi, hr(i), xj, hr(j))) row.emplace_back(hg(j), j);
+    }
+    std::sort(row.begin(), row.end());
+    for (const auto& [g, j] : row) {
+      tr[j].push_back(index_t(second.size()));
+      first.push_back(i);
+      second.push_back(j);
     }
     off[i + 1] = index_t(second.size());
   }
+  for (auto& t : tr)
+    std::sort(t.begin(), t.end(), [&](index_t a, index_t b) { return hg(first[size_t(a)]) < hg(first[size_t(b)]); });
   ContactList<Mem> L;
   L.n_particles = n;
   L.n_slots = index_t(second.size());

@@ -1,9 +1,12 @@
 // Contact-history remap after a rebuild and/or reorder (LAMMPS fix neigh/history style, keyed by
 // global ids). For every new slot (i, j) with gids (g_i, g_j):
 //   o_i = inv(g_i), o_j = inv(g_j) (inv: gid -> old index, gids dense 0..n-1);
-//   if o_i < o_j and old row o_i holds o_j:  h_new = h_old(slot)            (same orientation)
-//   if o_j < o_i and old row o_j holds o_i:  h_new = h_old(slot).flip()     (pair order flipped)
-//   otherwise (a new contact):               h_new = History{}
+//   if old row o_i holds o_j:  h_new = h_old(slot)            (same orientation)
+//   if old row o_j holds o_i:  h_new = h_old(slot).flip()     (pair order flipped)
+//   otherwise (a new contact): h_new = History{}
+// Lists oriented by gid (kernels/contact_detection.hpp) never flip; a list restored from a
+// checkpoint written before 2026-12-18 (oriented and sorted by index) does, so both rows are
+// searched in full (no early exit: the old rows' order is not assumed).
 // History is stored "as seen from first"; flip() converts it to the partner's view. Values are
 // copied, never recomputed, so a surviving pair's history is carried bit for bit. For an empty
 // History (no state) nothing is allocated, copied or launched.
@@ -55,15 +58,20 @@ void remapHistory(const ContactList<typename Exec::memory_space>& old_list,
                            const gid_t gi = new_gid(nfirst(s)), gj = new_gid(nsec(s));
                            if (have_old && gi >= 0 && gj >= 0 && gi < gid_t(n_old) && gj < gid_t(n_old)) {
                              const index_t oi = inv(gi), oj = inv(gj);
-                             const index_t a = oi < oj ? oi : oj, b = oi < oj ? oj : oi;
-                             for (index_t q = ooff(a); q < ooff(a + 1); ++q) {
-                               if (osec(q) == b) {
+                             bool found = false;
+                             for (index_t q = ooff(oi); q < ooff(oi + 1); ++q)
+                               if (osec(q) == oj) {
                                  h = old_hist.load(q);
-                                 if (oi > oj) h.flip();
+                                 found = true;
                                  break;
                                }
-                               if (osec(q) > b) break;  // rows are sorted
-                             }
+                             if (!found)
+                               for (index_t q = ooff(oj); q < ooff(oj + 1); ++q)
+                                 if (osec(q) == oi) {
+                                   h = old_hist.load(q);
+                                   h.flip();
+                                   break;
+                                 }
                            }
                            out.store(s, h);
                          });

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -82,8 +83,9 @@ void expectSameList(const ContactList<Mem>& a, const ContactList<Mem>& b) {
   EXPECT_EQ(toVec(a.tr_slots, s), toVec(b.tr_slots, s));
 }
 
-/// Structural checks derived from the definition alone (not from the builder).
-void expectConsistent(const ContactList<Mem>& L) {
+/// Structural checks derived from the definition alone (not from the builder): each pair in the
+/// row of its lower gid, rows by increasing partner gid, transposed segments by gid of `first`.
+void expectConsistent(const ContactList<Mem>& L, const Kokkos::View<gid_t*, Mem>& gid) {
   const index_t n = L.n_particles, ns = L.n_slots;
   ASSERT_EQ(L.offsets(0), 0);
   ASSERT_EQ(L.offsets(n), ns);
@@ -91,8 +93,8 @@ void expectConsistent(const ContactList<Mem>& L) {
   for (index_t i = 0; i < n; ++i)
     for (index_t s = L.offsets(i); s < L.offsets(i + 1); ++s) {
       EXPECT_EQ(L.first(s), i);
-      EXPECT_GT(L.second(s), i);
-      if (s > L.offsets(i)) { EXPECT_GT(L.second(s), L.second(s - 1)); }
+      EXPECT_GT(gid(L.second(s)), gid(i));
+      if (s > L.offsets(i)) { EXPECT_GT(gid(L.second(s)), gid(L.second(s - 1))); }
     }
   ASSERT_EQ(L.tr_offsets(0), 0);
   ASSERT_EQ(L.tr_offsets(n), ns);
@@ -103,7 +105,7 @@ void expectConsistent(const ContactList<Mem>& L) {
       ASSERT_LT(s, ns);
       ++seen[s];
       EXPECT_EQ(L.second(s), j);
-      if (q > L.tr_offsets(j)) { EXPECT_GT(s, L.tr_slots(q - 1)); }
+      if (q > L.tr_offsets(j)) { EXPECT_GT(gid(L.first(s)), gid(L.first(L.tr_slots(q - 1)))); }
     }
   for (index_t s = 0; s < ns; ++s) EXPECT_EQ(seen[s], 1) << "slot " << s;
 }
@@ -164,9 +166,9 @@ TYPED_TEST(Neighbors, CellListDetectionEqualsBruteForce) {
     const double skin = 0.1;
     ContactDetector<Exec> det(skin);
     det.build(p, d);
-    const auto ref = bruteForceContactList<Mem>(p.x, p.radius, p.n, d, skin);
+    const auto ref = bruteForceContactList<Mem>(p.x, p.radius, p.gid, p.n, d, skin);
     EXPECT_GT(ref.n_slots, 2 * p.n);  // a meaningful packing: several contacts per particle
-    expectConsistent(det.list());
+    expectConsistent(det.list(), p.gid);
     expectSameList(det.list(), ref);
     // Rebuild into the other buffer and then back into the first (capacity reuse path).
     det.build(p, d);
@@ -177,7 +179,7 @@ TYPED_TEST(Neighbors, CellListDetectionEqualsBruteForce) {
 
 // Rows longer than the sweep's scratch capacity (16 at the first build, at most 64 later): a few
 // big spheres (radius 4) among 3000 small ones (radius 0.5) have 100+ partners each, and have
-// the lowest indices so that every partner is in their row. The first build overflows and
+// the lowest gids so that every partner is in their row. The first build overflows and
 // re-sweeps those rows; the later builds use the grown capacity (64) and still overflow. Both must
 // equal brute force.
 TYPED_TEST(Neighbors, LongRowsBeyondTheScratchCapacityEqualBruteForce) {
@@ -185,14 +187,17 @@ TYPED_TEST(Neighbors, LongRowsBeyondTheScratchCapacityEqualBruteForce) {
   const Domain d = makeDomain(false, false, false);  // cells of 8.2: too few for periodic axes
   HostP p = makePacking(d, 23, 3000);
   for (index_t i = 0; i < p.n; ++i) p.radius(i) = real(i < 5 ? 4.0 : 0.5);
+  for (index_t i = 0; i < 5; ++i)  // the big ones get gids 0..4 (swapped with their holders)
+    for (index_t k = 0; k < p.n; ++k)
+      if (p.gid(k) == gid_t(i)) std::swap(p.gid(k), p.gid(i));
   const double skin = 0.2;
   ContactDetector<Exec> det(skin);
   det.build(p, d);
-  const auto ref = bruteForceContactList<Mem>(p.x, p.radius, p.n, d, skin);
+  const auto ref = bruteForceContactList<Mem>(p.x, p.radius, p.gid, p.n, d, skin);
   index_t longest = 0;
   for (index_t i = 0; i < p.n; ++i) longest = std::max(longest, ref.offsets(i + 1) - ref.offsets(i));
   EXPECT_GT(longest, 64);  // the case is meaningful: some rows exceed even the largest capacity
-  expectConsistent(det.list());
+  expectConsistent(det.list(), p.gid);
   expectSameList(det.list(), ref);
   det.build(p, d);
   det.build(p, d);
@@ -240,6 +245,54 @@ TestHist histOf(gid_t ga, gid_t gb) {
   return {{real(ga + 0.25), real(-(gb + 0.5)), real(1.0 / (ga + gb + 1.0))}, real(ga * 1e4 + gb + 1.0 / 3.0)};
 }
 
+/// Old slots' histories keyed by (g_first, g_second), each histOf(g_first, g_second).
+std::map<std::pair<gid_t, gid_t>, int> fillHistory(const ContactList<Mem>& L, const Kokkos::View<gid_t*, Mem>& gid,
+                                                   HistoryStore<TestHist, Mem>& h) {
+  h = HistoryStore<TestHist, Mem>("h0", L.n_slots);
+  std::map<std::pair<gid_t, gid_t>, int> pairs;
+  for (index_t s = 0; s < L.n_slots; ++s) {
+    const gid_t ga = gid(L.first(s)), gb = gid(L.second(s));
+    h.store(s, histOf(ga, gb));
+    pairs[{ga, gb}] = 1;
+  }
+  return pairs;
+}
+
+/// Remaps h0 (on old_list, gids old_gid) onto det's list and checks every slot bit for bit;
+/// returns {kept, flipped, fresh}.
+template <class Exec>
+std::array<int, 3> expectRemapped(const ContactList<Mem>& old_list, const HistoryStore<TestHist, Mem>& h0,
+                                  const Kokkos::View<gid_t*, Mem>& old_gid,
+                                  const std::map<std::pair<gid_t, gid_t>, int>& old_pairs,
+                                  const ContactDetector<Exec>& det, const HostP& p) {
+  HistoryStore<TestHist, Mem> h1;
+  Kokkos::View<index_t*, Mem> inv;
+  remapHistory<Exec, TestHist>(old_list, h0, old_gid, det.list(), det.gid(), h1, inv);
+  const auto& L1 = det.list();
+  EXPECT_EQ(h1.size(), L1.n_slots);
+  std::array<int, 3> count{0, 0, 0};
+  for (index_t s = 0; s < L1.n_slots && s < h1.size(); ++s) {
+    const gid_t gi = p.gid(L1.first(s)), gj = p.gid(L1.second(s));
+    TestHist e{};
+    if (old_pairs.count({gi, gj})) {
+      e = histOf(gi, gj);
+      ++count[0];
+    } else if (old_pairs.count({gj, gi})) {
+      e = histOf(gj, gi);
+      e.t = -e.t;
+      ++count[1];
+    } else {
+      ++count[2];
+    }
+    const TestHist got = h1.load(s);
+    EXPECT_EQ(got.t.x, e.t.x);
+    EXPECT_EQ(got.t.y, e.t.y);
+    EXPECT_EQ(got.t.z, e.t.z);
+    EXPECT_EQ(got.s, e.s);
+  }
+  return count;
+}
+
 TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
   using Exec = TypeParam;
   for (const Domain& d : kDomains) {
@@ -248,13 +301,15 @@ TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
     ContactDetector<Exec> det(skin);
     det.build(p, d);
     const auto& L0 = det.list();
-    HistoryStore<TestHist, Mem> h0("h0", L0.n_slots);
-    std::map<std::pair<gid_t, gid_t>, int> old_pairs;  // (g_first, g_second) of old slots
-    for (index_t s = 0; s < L0.n_slots; ++s) {
-      const gid_t ga = p.gid(L0.first(s)), gb = p.gid(L0.second(s));
-      h0.store(s, histOf(ga, gb));
-      old_pairs[{ga, gb}] = 1;
-    }
+    HistoryStore<TestHist, Mem> h0, h0i;
+    const auto old_pairs = fillHistory(L0, p.gid, h0);
+    // The same pairs oriented and sorted by index, as lists were before 2026-12-18 (and as a
+    // checkpoint written then restores them): the oracle with gid = index builds that list.
+    Kokkos::View<gid_t*, Mem> by_index("by_index", p.n);
+    for (index_t i = 0; i < p.n; ++i) by_index(i) = gid_t(i);
+    const auto L0i = bruteForceContactList<Mem>(p.x, p.radius, by_index, p.n, d, skin);
+    ASSERT_EQ(L0i.n_slots, L0.n_slots);
+    const auto old_pairs_i = fillHistory(L0i, p.gid, h0i);
     // Perturb by up to ~0.25 (many contacts made and broken), then rebuild with a reorder.
     std::mt19937_64 rng(4);
     std::uniform_real_distribution<double> u(-0.15, 0.15);
@@ -282,37 +337,20 @@ TYPED_TEST(Neighbors, RebuildReorderRemapCarriesHistoryBitForBit) {
       if (k > 0) { EXPECT_LE(det.cells.visitRank(det.cells.cell_of(k - 1)), det.cells.visitRank(det.cells.cell_of(k))); }
     }
     // The patched cell list gives the same contacts as a fresh oracle on the reordered state.
-    expectSameList(det.list(), bruteForceContactList<Mem>(p.x, p.radius, p.n, d, skin));
+    expectSameList(det.list(), bruteForceContactList<Mem>(p.x, p.radius, p.gid, p.n, d, skin));
 
-    HistoryStore<TestHist, Mem> h1;
-    Kokkos::View<index_t*, Mem> inv;
-    remapHistory<Exec, TestHist>(det.previousList(), h0, det.previousGid(), det.list(), det.gid(), h1, inv);
-    const auto& L1 = det.list();
-    ASSERT_EQ(h1.size(), L1.n_slots);
-    int kept = 0, flipped = 0, fresh = 0;
-    for (index_t s = 0; s < L1.n_slots; ++s) {
-      const gid_t gi = p.gid(L1.first(s)), gj = p.gid(L1.second(s));
-      TestHist e{};
-      if (old_pairs.count({gi, gj})) {
-        e = histOf(gi, gj);
-        ++kept;
-      } else if (old_pairs.count({gj, gi})) {
-        e = histOf(gj, gi);
-        e.t = -e.t;
-        ++flipped;
-      } else {
-        ++fresh;
-      }
-      const TestHist got = h1.load(s);
-      EXPECT_EQ(got.t.x, e.t.x);
-      EXPECT_EQ(got.t.y, e.t.y);
-      EXPECT_EQ(got.t.z, e.t.z);
-      EXPECT_EQ(got.s, e.s);
-    }
-    EXPECT_GT(kept, 100);  // the scenario exercises all three cases
-    EXPECT_GT(flipped, 100);
-    EXPECT_GT(fresh, 10);
-    EXPECT_LT(L1.n_slots, L0.n_slots + fresh + 1);  // some old contacts were broken, too
+    // From a gid-oriented list: every surviving pair keeps its orientation whatever the reorder did.
+    const auto a = expectRemapped(det.previousList(), h0, det.previousGid(), old_pairs, det, p);
+    EXPECT_GT(a[0], 100);
+    EXPECT_EQ(a[1], 0);
+    EXPECT_GT(a[2], 10);
+    EXPECT_LT(det.list().n_slots, L0.n_slots + a[2] + 1);  // some old contacts were broken, too
+    // From an index-oriented list: about half the surviving pairs turn round, and flip().
+    const auto b = expectRemapped(L0i, h0i, before.gid, old_pairs_i, det, p);
+    EXPECT_GT(b[0], 100);
+    EXPECT_GT(b[1], 100);
+    EXPECT_EQ(b[0] + b[1], a[0]);
+    EXPECT_EQ(b[2], a[2]);
 
     // Empty history: nothing allocated.
     HistoryStore<NoHistory, Mem> e0, e1;
@@ -385,7 +423,7 @@ TYPED_TEST(Neighbors, ReorderMakesSlabsAcrossTheLongestAxis) {
     for (index_t a = c.cell_offsets(q) + 1; a < c.cell_offsets(q + 1); ++a)
       EXPECT_LT(c.cell_particles(a - 1), c.cell_particles(a));
   det.detect(p, d);
-  expectSameList(det.list(), bruteForceContactList<Mem>(p.x, p.radius, p.n, d, 0.1));
+  expectSameList(det.list(), bruteForceContactList<Mem>(p.x, p.radius, p.gid, p.n, d, 0.1));
 }
 
 // Serial and OpenMP must give identical slot arrays (forces are gathered in slot order).
