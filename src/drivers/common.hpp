@@ -4,7 +4,9 @@
 #pragma once
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -23,10 +25,15 @@
 #include "signals.hpp"
 #include "simulation.hpp"
 #include "drivers/sim_view.hpp"
+#include "io/id_order.hpp"
 
 namespace dem {
 
-/// Host copy of the particle state, refreshed on demand (I/O and analysis edge only).
+/// Host copy of the particle state in the order of the particles' ids (row k = id k when the ids
+/// are 0..n-1), refreshed on demand (I/O and analysis edge only). So every output and every sum
+/// over particles an analysis makes (kinetic energy, mixing indices, profiles) is the same whatever
+/// order the engine stores its particles in (reorders, restarts; tests/test_storage_order.cpp).
+/// These are copies: writing to them does not change the simulation.
 template <class Sim>
 struct HostState {
   using P = Particles<typename Sim::mem>;
@@ -38,22 +45,30 @@ struct HostState {
   typename Kokkos::View<real*, typename Sim::mem>::HostMirror liquid;  ///< conserved liquid: films (else empty)
 
   explicit HostState(const P& p)
-      : x(Kokkos::create_mirror_view(p.x)), v(Kokkos::create_mirror_view(p.v)),
-        w(Kokkos::create_mirror_view(p.w)), f(Kokkos::create_mirror_view(p.f)),
-        t(Kokkos::create_mirror_view(p.t)), radius(Kokkos::create_mirror_view(p.radius)),
-        mass(Kokkos::create_mirror_view(p.mass)), species(Kokkos::create_mirror_view(p.species)),
-        gid(Kokkos::create_mirror_view(p.gid)) {}
+      : x(Kokkos::create_mirror(p.x)), v(Kokkos::create_mirror(p.v)), w(Kokkos::create_mirror(p.w)),
+        f(Kokkos::create_mirror(p.f)), t(Kokkos::create_mirror(p.t)), radius(Kokkos::create_mirror(p.radius)),
+        mass(Kokkos::create_mirror(p.mass)), species(Kokkos::create_mirror(p.species)),
+        gid(Kokkos::create_mirror(p.gid)) {}
 
   /// The particles, and with conserved liquid (`film`: Simulation::liquid().film()) their films.
   void pull(const P& p, const Kokkos::View<real*, typename Sim::mem>& film = {}) {
     Kokkos::fence();
-    if (film.extent(0) > 0) {
-      if (liquid.extent(0) != film.extent(0)) liquid = Kokkos::create_mirror_view(film);
-      Kokkos::deep_copy(liquid, film);
+    const auto g = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
+    const size_t n = g.extent(0);
+    order_.assign(n, index_t(-1));
+    bool dense = true;  // ids 0..n-1: place each row at its id; otherwise sort by id
+    for (size_t i = 0; i < n && dense; ++i) {
+      const gid_t k = g(i);
+      dense = k >= 0 && size_t(k) < n && order_[size_t(k)] < 0;
+      if (dense) order_[size_t(k)] = index_t(i);
     }
-    Kokkos::deep_copy(x, p.x); Kokkos::deep_copy(v, p.v); Kokkos::deep_copy(w, p.w);
-    Kokkos::deep_copy(f, p.f); Kokkos::deep_copy(t, p.t); Kokkos::deep_copy(radius, p.radius);
-    Kokkos::deep_copy(mass, p.mass); Kokkos::deep_copy(species, p.species); Kokkos::deep_copy(gid, p.gid);
+    if (!dense) {
+      std::iota(order_.begin(), order_.end(), index_t(0));
+      std::stable_sort(order_.begin(), order_.end(), [&](index_t a, index_t b) { return g(a) < g(b); });
+    }
+    put(x, p.x); put(v, p.v); put(w, p.w); put(f, p.f); put(t, p.t);
+    put(radius, p.radius); put(mass, p.mass); put(species, p.species); put(gid, p.gid);
+    if (film.extent(0) > 0) put(liquid, film);
   }
   index_t n() const { return index_t(radius.extent(0)); }
 
@@ -88,6 +103,44 @@ struct HostState {
     for (index_t i = 0; i < n(); ++i) st.gid[size_t(i)] = (long long)(gid(i));
     writeFinalData(path, st, su, n_species, title);
   }
+
+ private:
+  std::vector<index_t> order_;  ///< row k of the copy = storage index order_[k]
+  /// dst row k <- src row order_[k] (dst reallocated when the particle count changed).
+  template <class D, class S>
+  void put(D& dst, const S& src) {
+    const auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), src);
+    if (dst.extent(0) != s.extent(0)) dst = Kokkos::create_mirror(src);
+    for (size_t k = 0; k < order_.size() && k < s.extent(0); ++k) {
+      if constexpr (D::rank == 1) {
+        dst(k) = s(size_t(order_[k]));
+      } else {
+        for (size_t c = 0; c < s.extent(1); ++c) dst(k, c) = s(size_t(order_[k]), c);
+      }
+    }
+  }
+};
+
+/// Host views of the particles in the engine's own storage order, for a driver that prescribes the
+/// state between steps (the probe). On a host backend they are the engine's arrays themselves.
+template <class P>
+struct StorageMirror {
+  typename decltype(P::x)::HostMirror x;
+  typename decltype(P::v)::HostMirror v, w, f, t;
+  typename decltype(P::gid)::HostMirror gid;
+  explicit StorageMirror(const P& p)
+      : x(Kokkos::create_mirror_view(p.x)), v(Kokkos::create_mirror_view(p.v)), w(Kokkos::create_mirror_view(p.w)),
+        f(Kokkos::create_mirror_view(p.f)), t(Kokkos::create_mirror_view(p.t)), gid(Kokkos::create_mirror_view(p.gid)) {}
+  void pull(const P& p) {
+    Kokkos::fence();
+    Kokkos::deep_copy(x, p.x); Kokkos::deep_copy(v, p.v); Kokkos::deep_copy(w, p.w);
+    Kokkos::deep_copy(f, p.f); Kokkos::deep_copy(t, p.t); Kokkos::deep_copy(gid, p.gid);
+  }
+  void push(P& p) const {
+    Kokkos::deep_copy(p.x, x); Kokkos::deep_copy(p.v, v); Kokkos::deep_copy(p.w, w);
+    Kokkos::deep_copy(p.f, f); Kokkos::deep_copy(p.t, t);
+  }
+  index_t n() const { return index_t(gid.extent(0)); }
 };
 
 /// Wall time of the stepping itself: sim.step() calls only (in-loop output excluded), fenced.
@@ -228,11 +281,13 @@ class SteppingLoop {
   }
 
  private:
+  /// Written in id order (io/id_order.hpp): the file does not depend on how the run stored its
+  /// particles, and a resumed run stores them by id and goes on bit for bit.
   void checkpoint() {
     Checkpoint c;
     sim_.save(c);
     c.scene_text = scene_.text;
-    writeCheckpoint(path_, c);
+    writeCheckpoint(path_, inIdOrder(c));
   }
   Sim& sim_;
   const Scene& scene_;

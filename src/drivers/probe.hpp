@@ -82,23 +82,25 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   samples.reserve(size_t(total));
   Progress prog(total, opt.progress_seconds, opt.quiet);
   auto& P = sim.particles();
+  StorageMirror<Particles<typename Exec::memory_space>> px(P);
   for (long s = 1; s <= total; ++s) {
     const ProbePath::Point cur = path.at(double(s) * dt);
     if (!plane) phi += (cur.u - prev.u) / (ra + rb + cur.gap);
     double X[3];
     centre(cur, phi, X);
-    for (index_t i = 0; i < hs.n(); ++i) {
-      const bool moving = hs.gid(i) == g_move;
+    // Prescribe the state in the engine's storage order (hs is a copy in id order).
+    px.pull(P);
+    for (index_t i = 0; i < px.n(); ++i) {
+      const bool moving = px.gid(i) == g_move;
       for (int k = 0; k < 3; ++k) {
-        hs.x(i, k) = moving ? Xp[k] : (plane ? hs.x(i, k) : 0.0);
-        hs.v(i, k) = moving ? real((X[k] - Xp[k]) / dt) : real(0);
-        hs.w(i, k) = real(0);
-        hs.f(i, k) = real(0);
-        hs.t(i, k) = real(0);
+        px.x(i, k) = moving ? Xp[k] : (plane ? px.x(i, k) : 0.0);
+        px.v(i, k) = moving ? real((X[k] - Xp[k]) / dt) : real(0);
+        px.w(i, k) = real(0);
+        px.f(i, k) = real(0);
+        px.t(i, k) = real(0);
       }
     }
-    Kokkos::deep_copy(P.x, hs.x); Kokkos::deep_copy(P.v, hs.v); Kokkos::deep_copy(P.w, hs.w);
-    Kokkos::deep_copy(P.f, hs.f); Kokkos::deep_copy(P.t, hs.t);
+    px.push(P);
     sim.step();
     hs.pull(P);
 
