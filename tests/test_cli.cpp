@@ -154,10 +154,11 @@ TEST(Cli, EverySceneRunsAndItsSummaryIsSane) {
 }
 
 /// Final snapshot of a shortened default tumbler run with the given backend flags.
-dem::SnapshotRecord finalState(const std::string& flags, const std::string& name) {
+dem::SnapshotRecord finalState(const std::string& flags, const std::string& name, int reorder_every = 3) {
   const std::string out = tmpDir(name);
   const Result r = runDem("run " + kScenes + "tumbler.toml --quiet --out " + out +
-                          " --set tumbler.revolutions=0.008 --set run.reorder_every=3 " + flags);
+                          " --set tumbler.revolutions=0.008 --set run.reorder_every=" + std::to_string(reorder_every) +
+                          " " + flags);
   EXPECT_EQ(r.rc, 0) << r.output;
   const int k = dem::readSnapshotCount(out + "/particles.h5");
   return dem::readSnapshot(out + "/particles.h5", k - 1);
@@ -191,6 +192,26 @@ TEST(Cli, SerialAndTheParallelBackendOnOneAndTwoThreadsAreBitwiseIdentical) {
                        (hasSerial() ? "serial vs " : par + "(1) vs ") + par + "(2)");
   }
   if (checked == 0) GTEST_SKIP() << "no parallel backend (a Serial-only build)";
+}
+
+TEST(Cli, OutputsDoNotDependOnHowTheParticlesAreStored) {
+  // Reordering at every rebuild, every third, or never after the start stores the particles in
+  // different orders (tests/test_storage_order.cpp checks that the orders differ and the states
+  // agree): the snapshots and final.data, written in id order, must be the same bytes.
+  const auto ref = finalState(oneThread(), "order_ref", 3);
+  const auto tmp = fs::temp_directory_path() / ("dem_cli_" + std::to_string(::getpid()));
+  const auto bytes = [&](const std::string& run) {
+    std::ifstream in(tmp / run / "final.data", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const int k : {1, 0}) {
+    const std::string name = "order_" + std::to_string(k);
+    const auto got = finalState(oneThread(), name, k);
+    expectBitwiseEqual(ref, got, "reorder_every 3 vs " + std::to_string(k));
+    EXPECT_EQ(ref.id, got.id);
+    EXPECT_FALSE(bytes("order_ref").empty());
+    EXPECT_EQ(bytes("order_ref"), bytes(name)) << "final.data, reorder_every 3 vs " << k;
+  }
 }
 
 TEST(Cli, BadSceneIsRefusedWithFileKeyAndExitCode2) {
