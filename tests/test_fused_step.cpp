@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "analysis.hpp"
+#include "checkpoint_compare.hpp"
 #include "model_factory.hpp"
 #include "scene.hpp"
 #include "setup_scene.hpp"
@@ -28,32 +29,8 @@ using HM = Model<HertzNormal, MindlinTangential>;
 const std::string kScenes = std::string(DEM_SOURCE_DIR) + "/scenes/";
 const std::vector<std::string> kSmall = {"tumbler.diameter=0.03", "tumbler.fill_fraction=0.35"};
 
-/// Everything that decides the future of a run (Simulation::save), as raw bytes per array.
-template <class Sim>
-Checkpoint saved(const Sim& sim) {
-  Checkpoint c;
-  sim.save(c);
-  return c;
-}
-
-/// The first array and element where two checkpoints differ, or "" when they are bitwise equal.
-std::string firstDifference(const Checkpoint& a, const Checkpoint& b) {
-  for (const auto& [key, va] : a.f64) {
-    const auto it = b.f64.find(key);
-    if (it == b.f64.end()) return key + " missing";
-    const auto& vb = it->second;
-    if (va.size() != vb.size()) return key + " sizes differ";
-    for (size_t q = 0; q < va.size(); ++q)
-      if (std::memcmp(&va[q], &vb[q], sizeof(double)) != 0)
-        return key + "[" + std::to_string(q) + "]: " + std::to_string(va[q]) + " vs " + std::to_string(vb[q]);
-  }
-  for (const auto& [key, va] : a.bytes) {
-    const auto it = b.bytes.find(key);
-    if (it == b.bytes.end()) return key + " missing";
-    if (va != it->second) return key + " differs";
-  }
-  return "";
-}
+using dem::test::firstDifference;
+using dem::test::saved;
 
 /// Runs `sc` with and without the fused tail for `steps`, checking every `every` steps.
 template <class Exec, class M = TM>

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint_compare.hpp"
 #include "io/id_order.hpp"
 #include "model_factory.hpp"
 #include "scene.hpp"
@@ -29,47 +30,8 @@ using HM = Model<HertzNormal, MindlinTangential>;
 const std::string kScenes = std::string(DEM_SOURCE_DIR) + "/scenes/";
 const std::vector<std::string> kSmall = {"tumbler.diameter=0.03", "tumbler.fill_fraction=0.35"};
 
-template <class Sim>
-Checkpoint saved(const Sim& sim) {
-  Checkpoint c;
-  sim.save(c);
-  return c;
-}
-
-/// The first array and element where two checkpoints differ, or "" when they are bitwise equal;
-/// `part`: 1 the physical state (particles, histories, liquid, bodies), 2 the lists, 3 both.
-std::string firstDifference(const Checkpoint& a, const Checkpoint& b, int part = 3) {
-  for (const bool physics : {true, false}) {
-    if (!(part & (physics ? 1 : 2))) continue;
-    const auto wanted = [&](const std::string& key) { return (key.rfind("contacts/", 0) != 0) == physics; };
-    for (const auto& [key, va] : a.f64) {
-      if (!wanted(key)) continue;
-      const auto it = b.f64.find(key);
-      if (it == b.f64.end()) return key + " missing";
-      const auto& vb = it->second;
-      if (va.size() != vb.size()) return key + " sizes differ";
-      for (size_t q = 0; q < va.size(); ++q)
-        if (std::memcmp(&va[q], &vb[q], sizeof(double)) != 0)
-          return key + "[" + std::to_string(q) + "]: " + std::to_string(va[q]) + " vs " + std::to_string(vb[q]);
-    }
-    for (const auto& [key, va] : a.i64) {
-      if (!wanted(key)) continue;
-      const auto it = b.i64.find(key);
-      if (it == b.i64.end()) return key + " missing";
-      if (va != it->second) return key + " differs";
-    }
-    for (const auto& [key, va] : a.bytes) {
-      if (!wanted(key)) continue;
-      const auto it = b.bytes.find(key);
-      if (it == b.bytes.end()) return key + " missing";
-      if (va.size() != it->second.size()) return key + " sizes differ";
-      for (size_t q = 0; q < va.size(); ++q)
-        if (va[q] != it->second[q]) return key + " byte " + std::to_string(q);
-    }
-  }
-  if (a.rebuilds != b.rebuilds) return "rebuild counts differ";
-  return "";
-}
+using dem::test::firstDifference;
+using dem::test::saved;
 
 /// Runs `sc` with reorders every rebuild, every 20th (the default) and only at the start, and
 /// compares them in id order every `every` steps.
@@ -133,7 +95,7 @@ TEST(StorageOrder, DrumIsTheSameInAnyParticleOrderOnThreads) {
       3000, 1000);
 }
 
-/// A hand-made checkpoint of 3 particles stored as ids (2, 0, 1) and one pair, checked against
+/// A hand-made checkpoint of 3 particles stored as ids (2, 0, 1) and three pairs, checked against
 /// its id-ordered form written out by hand.
 TEST(StorageOrder, InIdOrderPermutesParticlesAndSlotsAndRefusesUnknownKeys) {
   Checkpoint c;
