@@ -137,6 +137,9 @@ TEST(StorageOrder, InIdOrderPermutesParticlesAndSlotsAndRefusesUnknownKeys) {
   bad = c;
   bad.bytes["history/walls"] = {'z', 'x'};
   EXPECT_THROW(inIdOrder(bad), std::runtime_error);
+  bad = c;
+  bad.i64["contacts/second"] = {0, 3, 0};  // particle 3 of 3
+  EXPECT_THROW(inIdOrder(bad), std::runtime_error);
 }
 
 }  // namespace

@@ -62,6 +62,11 @@ Checkpoint inIdOrder(const Checkpoint& c) {
   const size_t n = id.size(), ns = first.size();
   if (build_id.size() != n || offsets.size() != n + 1 || second.size() != ns)
     throw std::runtime_error("inIdOrder: the contact list does not match the " + std::to_string(n) + " particles");
+  for (size_t k = 0; k < ns; ++k)
+    if (first[k] < 0 || size_t(first[k]) >= n || second[k] < 0 || size_t(second[k]) >= n)
+      throw std::runtime_error("inIdOrder: contact slot " + std::to_string(k) + " names particle " +
+                               std::to_string(first[k] < 0 || size_t(first[k]) >= n ? first[k] : second[k]) +
+                               " of " + std::to_string(n));
   const auto order = byId(id, "particles/id");
   const auto build_order = byId(build_id, "contacts/build_id");
 
