@@ -285,6 +285,17 @@ struct ContactDetector {
   /// The list before the last detect() (valid until the next detect()), with its gids.
   const ContactList<memory_space>& previousList() const { return buf[1 - cur].list; }
   const Kokkos::View<gid_t*, memory_space>& previousGid() const { return buf[1 - cur].gid; }
+  /// Key the current list's particles by their storage index instead of their gid (the key the
+  /// history remap matches old and new slots by, which must be dense 0..n-1). For a storage that
+  /// holds a sparse subset of the gids and does not move between builds: a rank's part of a
+  /// decomposed run (src/simulation_parallel.hpp).
+  void keyByIndex(index_t n) {
+    auto& g = buf[cur].gid;
+    detail::ensureExtent(g, size_t(n), "dem::ContactDetector::gid");
+    Kokkos::parallel_for("dem::ContactDetector::keyByIndex", Kokkos::RangePolicy<Exec>(0, n),
+                         KOKKOS_LAMBDA(const index_t i) { g(i) = gid_t(i); });
+    Exec().fence();
+  }
 
   /// Bin particles in cells of size >= 2 r_max + skin.
   void buildCells(const Particles<memory_space>& p, const Domain& dom) {
@@ -293,7 +304,12 @@ struct ContactDetector {
     Kokkos::parallel_reduce("dem::ContactDetector::rmax", Kokkos::RangePolicy<Exec>(0, p.n),
                             KOKKOS_LAMBDA(const index_t i, double& m) { if (double(r(i)) > m) m = double(r(i)); },
                             Kokkos::Max<double>(rmax));
-    const double cut = 2 * rmax + skin + range;
+    double cut = 2 * rmax + skin + range;
+    if (p.n == 0) {  // nothing to bin (an empty rank of a decomposed run): the coarsest valid grid
+      cut = dom.length(0);
+      for (int k = 1; k < 3; ++k) cut = cut < dom.length(k) ? cut : dom.length(k);
+      cut /= 3.5;
+    }
     cells.build(p.x, p.n, dom, cut > 0 ? cut : 1.0);
   }
   /// Detect contacts from `cells` (which must be binned from p's current x and indices).

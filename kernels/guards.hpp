@@ -82,15 +82,16 @@ index_t firstDeepContact(const Particles<typename Exec::memory_space>& p,
   return bad < ns ? bad : -1;
 }
 
-/// Slots whose particles actually overlap (the contacts among the listed pairs).
+/// Slots whose particles actually overlap (the contacts among the listed pairs), among the slots
+/// [0, end) (end < 0: all).
 template <class Exec>
 index_t countContacts(const Particles<typename Exec::memory_space>& p,
-                      const ContactList<typename Exec::memory_space>& cl, const Domain& dom) {
+                      const ContactList<typename Exec::memory_space>& cl, const Domain& dom, index_t end = -1) {
   const auto pt = p;
   const auto first = cl.first, second = cl.second;
   index_t cnt = 0;
   Kokkos::parallel_reduce(
-      "dem::Diagnostics::countContacts", Kokkos::RangePolicy<Exec>(0, cl.n_slots),
+      "dem::Diagnostics::countContacts", Kokkos::RangePolicy<Exec>(0, end < 0 ? cl.n_slots : end),
       KOKKOS_LAMBDA(const index_t s, index_t& acc) {
         const index_t i = first(s), j = second(s);
         const double xi[3] = {pt.x(i, 0), pt.x(i, 1), pt.x(i, 2)};

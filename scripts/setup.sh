@@ -16,7 +16,8 @@ set -euo pipefail
 PKGS=(build-essential cmake ninja-build pkg-config dpkg-dev
       libeigen3-dev libhdf5-dev hdf5-tools libgtest-dev libgmock-dev libbenchmark-dev
       libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
-      python3-dev pybind11-dev python3-numpy python3-h5py python3-pytest python3-matplotlib)
+      python3-dev pybind11-dev python3-numpy python3-h5py python3-pytest python3-matplotlib
+      libopenmpi-dev openmpi-bin)
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

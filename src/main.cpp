@@ -6,10 +6,14 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <unistd.h>
 #include <iostream>
 #include <thread>
 
 #include "analysis/cell_size.hpp"
+#include "parallel/comm.hpp"
 #include "analysis/phase.hpp"
 #include "checkpoint.hpp"
 #include "output/phase_diagram.hpp"
@@ -93,6 +97,13 @@ int main(int argc, char** argv) {
   run->add_option("--backend", backend, "Kokkos backend (default: openmp if compiled in, else threads, else serial)")
       ->check(CLI::IsMember({"serial", "openmp", "threads"}));
   run->add_flag("--quiet", quiet, "no progress lines");
+  std::string slab_axis, cuts = "weighted";
+  run->add_option("--slab-axis", slab_axis, "under mpirun: cut the box into slabs along x, y or z (default: the drum "
+                                            "axis z of a tumbler when each slab is >= 3 large diameters thick, else x; "
+                                            "the longest axis of a box)")
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  run->add_option("--cuts", cuts, "under mpirun: slab cuts weighted by each particle's pairs (default) or of even width")
+      ->check(CLI::IsMember({"weighted", "even"}));
 
   auto* info = app.add_subcommand("info", "print the Kokkos configuration and the compiled physics");
 
@@ -183,21 +194,60 @@ int main(int argc, char** argv) {
               << dem::compiledPhysics();
     return 2;
   }
+  // Under mpirun every rank runs the scene on its slab (src/parallel/decomposition.hpp); rank 0
+  // writes the outputs, the others write theirs into a scratch directory removed at the end.
+  std::unique_ptr<dem::Comm> comm;
+  try {
+    comm = dem::launchedComm(&argc, &argv);
+  } catch (const std::exception& e) {
+    std::cerr << "dem: error: " << e.what() << "\n";
+    return 1;
+  }
+  std::string scratch;
+  std::string who;  // "(rank 2) " on messages from ranks other than 0
+  if (comm) {
+    opt.comm = comm.get();
+    opt.decomposition.axis = slab_axis.empty() ? -1 : int(slab_axis[0] - 'x');
+    opt.decomposition.even = cuts == "even";
+    if (comm->rank() > 0) {
+      who = "(rank " + std::to_string(comm->rank()) + ") ";
+      const char* tmp = std::getenv("TMPDIR");
+      std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/dem-rank-XXXXXX";
+      if (!mkdtemp(tmpl.data())) {
+        std::cerr << "dem: error " << who << ": cannot create a scratch directory " << tmpl << "\n";
+        comm->abort(1);
+      }
+      scratch = tmpl;
+      opt.out_dir = scratch + "/out";
+      opt.quiet = true;
+    }
+  }
   dem::initKokkos(opt.backend == dem::Backend::Serial ? 1 : threads);
   int rc = 0;
   dem::installStopHandlers();
   try {
     dem::runScene(scene, opt);
   } catch (const dem::Interrupted& e) {
-    std::cerr << "dem: " << e.what() << "\n";
+    if (who.empty()) std::cerr << "dem: " << e.what() << "\n";
     rc = 130;
   } catch (const dem::SceneError& e) {
-    std::cerr << "dem: error: " << e.what() << "\n";
+    std::cerr << "dem: error: " << who << e.what() << "\n";
     rc = 2;
   } catch (const std::exception& e) {
-    std::cerr << "dem: error: " << e.what() << "\n";
+    std::cerr << "dem: error: " << who << e.what() << "\n";
     rc = 1;
   }
+  if (!scratch.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(scratch, ec);
+  }
+  // An error on some ranks only would leave the others waiting in a collective call: stop them.
+  // (A signal stops every rank at the same step, each with its checkpoint written: no abort.)
+  if (comm && comm->size() > 1 && rc != 0 && rc != 130) {
+    std::cerr.flush();
+    comm->abort(rc);
+  }
   Kokkos::finalize();
+  comm.reset();  // MPI_Finalize, after Kokkos
   return rc;
 }

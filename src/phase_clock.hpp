@@ -18,19 +18,21 @@
 //   liquid      conserved liquid's exchange between films and bridges (zero without it)
 //   guards      the overlap guard (every guard_every steps) and the per-particle guard where it is
 //               not fused into the gather
+//   communication  decomposed runs only (issue 16): the ghosts' refresh, the ranks' agreement on a
+//               rebuild and on the guards, the migration at a rebuild
 #pragma once
 #include <array>
 #include <chrono>
 
 namespace dem {
 
-enum class Phase : int { Integrate, Detection, Remap, PairPass, Gather, Liquid, Guards, Count };
+enum class Phase : int { Integrate, Detection, Remap, PairPass, Gather, Liquid, Guards, Comm, Count };
 
 class PhaseClock {
  public:
   static constexpr int count = int(Phase::Count);
   static const char* name(int k) {
-    static const char* names[count] = {"integrate", "detection", "remap", "pair_pass", "gather", "liquid", "guards"};
+    static const char* names[count] = {"integrate", "detection", "remap", "pair_pass", "gather", "liquid", "guards", "communication"};
     return names[k];
   }
   /// Laps count between start() and stop() only (a rebuild or force pass outside a step, e.g. in

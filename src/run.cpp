@@ -96,6 +96,10 @@ void checkOutputDir(const std::string& dir, bool force) {
 }  // namespace
 
 void runScene(const Scene& scene, const RunOptions& opt) {
+  if (opt.comm && scene.kind != SceneKind::Tumbler && scene.kind != SceneKind::Box)
+    throw SceneError(scene.source + ": kind = \"" +
+                     std::string(scene.kind == SceneKind::Impact ? "impact" : scene.kind == SceneKind::Probe ? "probe" : "shear_cell") +
+                     "\" runs on one process; mpirun runs tumbler and box scenes. Run it without mpirun.");
   checkOutputDir(opt.out_dir, opt.force);
   // The scene parser refuses what cannot run (refusal()); this is the same rule, for a Scene built
   // in code, and the check that the dispatch compiled every admitted pair.

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "parallel/comm.hpp"
+#include "parallel/decomposition.hpp"
 #include "scene.hpp"
 #include "step_hook.hpp"
 
@@ -19,6 +21,8 @@ struct RunOptions {
   double progress_seconds = 2.0;
   std::string resume;     ///< checkpoint to continue from (empty: a fresh run)
   StepHook* hook = nullptr;  ///< embedding (src/step_hook.hpp): called between steps; not owned
+  const Comm* comm = nullptr;  ///< several ranks (mpirun; tumbler and box scenes): not owned
+  DecompositionOptions decomposition;  ///< how the ranks cut the box (with comm only)
 };
 
 /// Thrown when SIGINT/SIGTERM stopped a run after its checkpoint was written.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,6 +36,7 @@
 #include "kernels/history_remap.hpp"
 #include "kernels/integrate.hpp"
 #include "kernels/reorder.hpp"
+#include "parallel/decomposition.hpp"
 
 namespace dem {
 
@@ -164,14 +166,23 @@ class Simulation {
     if (has_bodies_) {
       lid_.halfKick(prm_.dt, time_, walls_);
       kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/true);
-    } else if (prm_.fuse_particle_passes && det_.tracks(p_)) {
+    } else if (prm_.fuse_particle_passes && det_.tracks(p_) && !dd_) {
       displacement = kickDriftDisplacement<Exec>(p_, real(prm_.dt), det_.xRef(), dom_);
     } else {
       kickDrift<Exec>(p_, real(prm_.dt));
     }
     advanceWalls();
     clock_.lap(exec_, Phase::Integrate);
-    if (displacement >= 0 ? det_.needsRebuildAfter(displacement) : det_.needsRebuild(p_, dom_)) rebuild(false);
+    if (dd_) refreshGhosts();  // the ghosts' kick-drift is their owners', not this rank's
+    clock_.lap(exec_, Phase::Comm);
+    bool again = displacement >= 0 ? det_.needsRebuildAfter(displacement) : det_.needsRebuild(p_, dom_);
+    if (dd_) {
+      again = agree(again ? 1u : 0u) != 0;  // exact: one particle anywhere decides
+      clock_.lap(exec_, Phase::Comm);
+      if (again) migrate();
+      clock_.lap(exec_, Phase::Comm);
+    }
+    if (again) rebuild(false);
     clock_.lap(exec_, Phase::Detection);
     // Without bodies the second kick and the per-particle guard run inside the gather (one pass
     // over the particles instead of three: SimulationParams::fuse_particle_passes); with bodies the
@@ -211,7 +222,9 @@ class Simulation {
   void setLidLoad(double load_newton) { lid_.setLoad(load_newton); }
   void setLidDamping(double gamma) { lid_.setDamping(gamma); }
   /// True when the last completed step recorded the wall loads.
-  bool wallLoadsRecorded() const { return loads_step_ == step_ && step_ >= 0 && wall_load_.extent(0) > 0; }
+  bool wallLoadsRecorded() const {
+    return loads_step_ == step_ && step_ >= 0 && (dd_ || wall_load_.extent(0) > 0);  // decomposed: a rank may be empty
+  }
   /// The loads of the last recorded step, one per wall (planes first, then the drum), each summed
   /// on the host over the particles in ascending particle id: bitwise the same for every backend
   /// and thread count. Throws std::logic_error when the last step did not record them.
@@ -220,14 +233,19 @@ class Simulation {
     Kokkos::fence();
     const auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wall_load_);
     const auto g = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
-    std::vector<index_t> order(size_t(p_.n), -1);  // ids are 0..n-1 (fillParticles)
-    for (index_t i = 0; i < p_.n; ++i) order.at(size_t(g(i))) = i;
+    const index_t n = dd_ ? index_t(dd_->owned()) : p_.n;
+    std::vector<real> rows(h.data(), h.data() + size_t(n) * h.extent(1));
+    std::vector<std::int64_t> ids(g.data(), g.data() + n);
+    if (dd_) gatherRows(rows, ids);
+    std::vector<index_t> order(ids.size(), -1);  // ids are 0..n-1 (fillParticles)
+    for (size_t i = 0; i < ids.size(); ++i) order.at(size_t(ids[i])) = index_t(i);
     std::vector<WallLoad> out(size_t(walls_.count()));
+    const size_t w = h.extent(1);
     for (const index_t i : order)
       for (int k = 0; k < walls_.count(); ++k) {
-        const int c = wall_load_columns * k;
-        for (int d = 0; d < 3; ++d) out[size_t(k)].force[d] += double(h(i, c + d));
-        out[size_t(k)].torque_z += double(h(i, c + 3));
+        const size_t c = size_t(wall_load_columns * k);
+        for (int d = 0; d < 3; ++d) out[size_t(k)].force[d] += double(rows[size_t(i) * w + c + size_t(d)]);
+        out[size_t(k)].torque_z += double(rows[size_t(i) * w + c + 3]);
       }
     return out;
   }
@@ -236,158 +254,28 @@ class Simulation {
   /// guard_every steps) a contact is deeper than max_overlap_fraction of the smaller radius.
   /// `fused`: the per-particle guard ran inside this step's gather and found `fused_bad` (-1:
   /// none); else it is a pass of its own, here.
+  /// Decomposed: the particle guard looks at this rank's own particles (the ghosts' second kick
+  /// is not theirs), and every rank stops when any rank's guard fires.
   void checkGuards(bool fused, index_t fused_bad) const {
     if (!prm_.guards) return;
-    const index_t bad = fused ? fused_bad : firstBadParticle<Exec>(p_, dom_, walls_, real(prm_.escape_fraction));
+    index_t bad = fused ? fused_bad : firstBadParticle<Exec>(p_, dom_, walls_, real(prm_.escape_fraction));
+    if (dd_ && bad >= index_t(dd_->owned())) bad = -1;  // the lowest bad index: an owned one first
+    index_t s = -1;
+    if (prm_.guard_every > 0 && step_ % prm_.guard_every == 0)
+      s = firstDeepContact<Exec>(p_, cl_, dom_, real(prm_.max_overlap_fraction));
+    if (dd_ && agree(bad >= 0 || s >= 0 ? 1u : 0u) != 0 && bad < 0 && s < 0)
+      throw GuardError("guard: " + where() + ": a guard fired on another rank (its message is above)");
     if (bad >= 0) throw GuardError(describeParticle(bad));
-    if (prm_.guard_every > 0 && step_ % prm_.guard_every == 0) {
-      const index_t s = firstDeepContact<Exec>(p_, cl_, dom_, real(prm_.max_overlap_fraction));
-      if (s >= 0) throw GuardError(describeContact(s));
-    }
+    if (s >= 0) throw GuardError(describeContact(s));
   }
 
   void run(long steps) { for (long s = 0; s < steps; ++s) step(); }
 
   // --- checkpoints: everything that decides the future of the run, bit for bit ---
-  void save(Checkpoint& c) const {
-    Kokkos::fence();
-    c.model = modelName();
-    c.time = time_;
-    c.step = step_;
-    c.rebuilds = rebuilds_;
-    c.builds = det_.builds;
-    auto f64 = [&](const std::string& k, const auto& v) {
-      auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-      std::vector<double>& out = c.f64[k];
-      out.resize(h.span());
-      for (size_t q = 0; q < h.span(); ++q) out[q] = double(h.data()[q]);
-    };
-    auto i64 = [&](const std::string& k, const auto& v, size_t n) {
-      auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-      std::vector<std::int64_t>& out = c.i64[k];
-      out.resize(n);
-      for (size_t q = 0; q < n; ++q) out[q] = std::int64_t(h.data()[q]);
-    };
-    auto raw = [&](const std::string& k, const auto& v) {
-      auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-      const auto* b = reinterpret_cast<const std::uint8_t*>(h.data());
-      c.bytes[k].assign(b, b + h.span() * sizeof(typename decltype(h)::value_type));
-    };
-    f64("particles/x", p_.x); f64("particles/v", p_.v); f64("particles/w", p_.w);
-    f64("particles/f", p_.f); f64("particles/t", p_.t); f64("particles/radius", p_.radius);
-    f64("particles/mass", p_.mass); f64("particles/inertia", p_.inertia);
-    i64("particles/species", p_.species, size_t(p_.n)); i64("particles/id", p_.gid, size_t(p_.n));
-    i64("contacts/offsets", cl_.offsets, size_t(p_.n) + 1);
-    i64("contacts/first", cl_.first, size_t(cl_.n_slots));
-    i64("contacts/second", cl_.second, size_t(cl_.n_slots));
-    i64("contacts/tr_offsets", cl_.tr_offsets, size_t(p_.n) + 1);
-    i64("contacts/tr_slots", cl_.tr_slots, size_t(cl_.n_slots));
-    i64("contacts/build_id", det_.gid(), size_t(p_.n));
-    f64("contacts/x_ref", det_.xRef());
-    if constexpr (Model::has_history) {
-      // The file keeps one History struct after another (the layout of "history/walls"), so a
-      // checkpoint does not depend on how the engine stores the columns in memory.
-      auto hw = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), hist_.w);
-      const HistoryStore<History, Kokkos::HostSpace> host(hw);
-      std::vector<std::uint8_t>& out = c.bytes["history/pairs"];
-      out.resize(size_t(cl_.n_slots) * sizeof(History));
-      for (index_t q = 0; q < cl_.n_slots; ++q) {
-        const History h = host.load(q);
-        std::memcpy(out.data() + size_t(q) * sizeof(History), static_cast<const void*>(&h), sizeof(History));
-      }
-      raw("history/walls", wall_hist_);
-    }
-    coh_h_.save(c, cl_.n_slots);
-    roll_h_.save(c, cl_.n_slots);
-    liquid_.save(c);
-    if (has_bodies_) c.f64["bodies/lid"] = lid_.pack();
-    const auto* wb = reinterpret_cast<const std::uint8_t*>(&walls_);
-    c.bytes["walls"].assign(wb, wb + sizeof(WallSet));
-  }
-
+  // (src/simulation_checkpoint.hpp)
+  void save(Checkpoint& c) const;
   /// Continue from a checkpoint of the same scene and model (throws std::runtime_error if not).
-  void restore(const Checkpoint& c) {
-    if (c.model != modelName())
-      throw std::runtime_error("checkpoint was written by model " + c.model + ", this run uses " + modelName());
-    const auto need = [&](const auto& m, const std::string& k) -> const auto& {
-      const auto it = m.find(k);
-      if (it == m.end()) throw std::runtime_error("checkpoint lacks " + k);
-      return it->second;
-    };
-    const index_t n = index_t(need(c.i64, "particles/id").size());
-    if (n != p_.n)
-      throw std::runtime_error("checkpoint has " + std::to_string(n) + " particles, the scene makes " + std::to_string(p_.n));
-    auto f64 = [&](const std::string& k, const auto& v) {
-      const auto& src = need(c.f64, k);
-      auto h = Kokkos::create_mirror_view(v);
-      if (src.size() != h.span()) throw std::runtime_error("checkpoint " + k + " has the wrong size");
-      using T = typename decltype(h)::value_type;
-      for (size_t q = 0; q < h.span(); ++q) h.data()[q] = T(src[q]);
-      Kokkos::deep_copy(v, h);
-    };
-    auto i64 = [&](const std::string& k, const auto& v) {
-      const auto& src = need(c.i64, k);
-      auto h = Kokkos::create_mirror_view(v);
-      using T = typename decltype(h)::value_type;
-      for (size_t q = 0; q < src.size() && q < h.span(); ++q) h.data()[q] = T(src[q]);
-      Kokkos::deep_copy(v, h);
-    };
-    auto idx = [&](const std::string& k) {
-      const auto& src = need(c.i64, k);
-      return std::vector<index_t>(src.begin(), src.end());
-    };
-    f64("particles/x", p_.x); f64("particles/v", p_.v); f64("particles/w", p_.w);
-    f64("particles/f", p_.f); f64("particles/t", p_.t); f64("particles/radius", p_.radius);
-    f64("particles/mass", p_.mass); f64("particles/inertia", p_.inertia);
-    i64("particles/species", p_.species); i64("particles/id", p_.gid);
-    View<gid_t*> bgid("dem::Checkpoint::build_id", n);
-    View<double* [3]> xref("dem::Checkpoint::x_ref", n);
-    i64("contacts/build_id", bgid);
-    f64("contacts/x_ref", xref);
-    det_.restore(n, idx("contacts/offsets"), idx("contacts/first"), idx("contacts/second"),
-                 idx("contacts/tr_offsets"), idx("contacts/tr_slots"), bgid, xref, long(c.builds));
-    cl_ = det_.list();
-    if constexpr (Model::has_history) {
-      const auto layoutError = [](const std::string& k) {
-        return std::runtime_error("checkpoint " + k + " does not match this build's history layout");
-      };
-      {
-        const auto& src = need(c.bytes, "history/pairs");
-        if (src.size() != size_t(cl_.n_slots) * sizeof(History)) throw layoutError("history/pairs");
-        hist_ = HistoryStore<History, mem>("dem::History::pairs", cl_.n_slots);
-        auto hw = Kokkos::create_mirror_view(hist_.w);
-        const HistoryStore<History, Kokkos::HostSpace> host(hw);
-        for (index_t q = 0; q < cl_.n_slots; ++q) {
-          History h;
-          std::memcpy(static_cast<void*>(&h), src.data() + size_t(q) * sizeof(History), sizeof(History));
-          host.store(q, h);
-        }
-        Kokkos::deep_copy(hist_.w, hw);
-      }
-      {
-        const auto& src = need(c.bytes, "history/walls");
-        wall_hist_ = View<History**>("dem::History::walls", n, walls_.count());
-        auto h = Kokkos::create_mirror_view(wall_hist_);
-        if (src.size() != h.span() * sizeof(History)) throw layoutError("history/walls");
-        if (!src.empty()) std::memcpy(static_cast<void*>(h.data()), src.data(), src.size());  // none: no walls
-        Kokkos::deep_copy(wall_hist_, h);
-      }
-    }
-    coh_h_.restore(c, cl_.n_slots, n, walls_.count());
-    roll_h_.restore(c, cl_.n_slots, n, walls_.count());
-    liquid_.restore(c, n);
-    const auto& wb = need(c.bytes, "walls");
-    if (wb.size() != sizeof(WallSet)) throw std::runtime_error("checkpoint walls do not match this build");
-    std::memcpy(static_cast<void*>(&walls_), wb.data(), sizeof(WallSet));
-    if (has_bodies_) {
-      lid_.unpack(need(c.f64, "bodies/lid"));
-    }
-    time_ = c.time;
-    step_ = long(c.step);
-    rebuilds_ = long(c.rebuilds);
-    loads_step_ = -1;  // the checkpoint's forces were not recorded
-    Kokkos::fence();
-  }
+  void restore(const Checkpoint& c);
 
   // --- state access (host side reads through mirrors made by the caller) ---
   const Particles<mem>& particles() const { return p_; }
@@ -426,13 +314,41 @@ class Simulation {
     return r;
   }
 
-  /// Number of listed pairs in actual contact (overlap > 0).
-  index_t contactCount() const { return countContacts<Exec>(p_, cl_, dom_); }
+  /// Number of listed pairs in actual contact (overlap > 0). Decomposed: over every rank, each
+  /// pair once (collective).
+  index_t contactCount() const { return total(countContacts<Exec>(p_, cl_, dom_, ownSlots())); }
   /// Number of listed pairs the model acts on (non-zero pair force in the last force pass): also
   /// adhesive necks and liquid bridges at a gap, not a plastic contact unloaded to zero force.
-  index_t interactingCount() const { return countActingSlots<Exec>(slot_forces_.f, cl_.n_slots); }
+  index_t interactingCount() const { return total(countActingSlots<Exec>(slot_forces_.f, ownSlots())); }
+  /// Number of listed pairs (over every rank when decomposed; collective then).
+  index_t listedPairs() const { return total(ownSlots()); }
+
+  // --- several ranks (src/simulation_parallel.hpp; src/parallel/decomposition.hpp) ---
+  /// Split the run over the ranks of `comm`. Every rank must hold the same whole state: just
+  /// constructed, or restored from one checkpoint. Throws std::runtime_error for what a decomposed
+  /// run cannot do (rigid bodies, conserved liquid). Collective.
+  void decompose(const Comm& comm, const DecompositionOptions& opt);
+  bool decomposed() const { return bool(dd_); }
+  const Decomposition* decomposition() const { return dd_.get(); }
+  /// Bitwise OR of `flags` over the ranks (the flags themselves on one process).
+  std::uint32_t agree(std::uint32_t flags) const { return dd_ ? dd_->comm().anyOf(flags) : flags; }
+  /// The whole run's checkpoint on every rank: save() on one process (collective when decomposed).
+  void saveWhole(Checkpoint& c) const;
+  /// Every particle of the run (this rank's own storage when not decomposed), for outputs; with
+  /// conserved liquid `film` gets the films. Collective when decomposed.
+  void wholeParticles(Particles<mem>& out, View<real*>& film) const;
 
  private:
+  // --- several ranks (src/simulation_parallel.hpp) ---
+  void restoreResized(const Checkpoint& c);
+  void migrate();
+  void refreshGhosts();
+  /// Slots [0, ownSlots()) have a first particle this rank owns (all slots on one process).
+  index_t ownSlots() const;
+  index_t total(index_t local) const { return dd_ ? index_t(dd_->comm().sum((long long)local)) : local; }
+  /// Every rank's rows (row-major, ids.size() rows) and ids, concatenated in rank order.
+  void gatherRows(std::vector<real>& rows, std::vector<std::int64_t>& ids) const;
+
   void allocateWallLoads() {
     const size_t cols = size_t(wall_load_columns) * size_t(walls_.count());
     if (wall_load_.extent(0) != size_t(p_.n) || wall_load_.extent(1) != cols)
@@ -538,6 +454,7 @@ class Simulation {
     }
     clock_.lap(exec_, Phase::Remap);
     det_.detect(p_, dom_);
+    if (dd_) det_.keyByIndex(p_.n);  // a rank's ids are sparse; its storage did not move since the last list
     clock_.lap(exec_, Phase::Detection);
     if constexpr (Model::has_history) {
       if (rebuilds_ == 0) {
@@ -592,6 +509,10 @@ class Simulation {
   long rebuilds_ = 0;
   Exec exec_;
   PhaseClock clock_;
+  std::unique_ptr<Decomposition> dd_;  ///< this rank's part of a decomposed run (null: one process)
 };
 
 }  // namespace dem
+
+#include "simulation_checkpoint.hpp"
+#include "simulation_parallel.hpp"

@@ -20,7 +20,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   CsvWriter series(opt.out_dir + "/series.csv", {"time", "kinetic_energy", "contacts"});
   auto row = [&]() { series.row({sim.time(), hs.kineticEnergy(), double(sim.contactCount())}); };
   SteppingLoop<Sim> loop(sim, scene, opt, writer);  // resumes from --resume if given
-  hs.pull(sim.particles(), sim.liquid().film());
+  hs.pull(sim);
   row();
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
   const double dt = sim.dt();
@@ -44,7 +44,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
     const bool snap = s % snap_every == 0 || s == total;
     const bool ser = s % series_every == 0 || s == total;
     if (snap || ser) {
-      hs.pull(sim.particles(), sim.liquid().film());
+      hs.pull(sim);
       if (ser) row();
       if (snap) {
         writer.write(hs.snapshot(sim.time(), sim.stepCount()));
@@ -54,7 +54,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
     loop.afterStep(s);
     prog.update(s, sim.time());
   }
-  hs.pull(sim.particles(), sim.liquid().film());
+  hs.pull(sim);
   const double wall = prog.elapsed();
   const KineticEnergy ke = hs.kinetic();
   nlohmann::json j;
@@ -76,7 +76,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["simulated_time"] = sim.time();
   j["neighbour_rebuilds"] = sim.rebuilds();
   j["final_contacts"] = sim.contactCount();
-  j["final_listed_pairs"] = sim.contacts().n_slots;
+  j["final_listed_pairs"] = sim.listedPairs();
   j["final_interacting_pairs"] = sim.interactingCount();
   j["kinetic_energy"] = {{"translational", ke.translational}, {"rotational", ke.rotational}};
   j["final_kinetic_energy"] = ke.total();
@@ -87,6 +87,7 @@ void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   j["files"] = {{"snapshots", "particles.h5"}, {"paraview", "particles.xdmf"}, {"series", "series.csv"},
                 {"final_data", "final.data"}};
   addLiquidJson(j, sim, su.init);
+  addDecompositionJson(j, sim);
   j["accuracy"] = accuracyReport(scene, su.timestep.fraction);  // what these settings cost (issue 14)
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -50,6 +51,14 @@ struct HostState {
         mass(Kokkos::create_mirror(p.mass)), species(Kokkos::create_mirror(p.species)),
         gid(Kokkos::create_mirror(p.gid)) {}
 
+  /// Every particle of the run (of every rank when it is decomposed: collective then).
+  void pull(const Sim& sim) {
+    if (!sim.decomposed()) return pull(sim.particles(), sim.liquid().film());
+    P whole;
+    Kokkos::View<real*, typename Sim::mem> film;
+    sim.wholeParticles(whole, film);
+    pull(whole, film);
+  }
   /// The particles, and with conserved liquid (`film`: Simulation::liquid().film()) their films.
   void pull(const P& p, const Kokkos::View<real*, typename Sim::mem>& film = {}) {
     Kokkos::fence();
@@ -205,6 +214,27 @@ void addLiquidJson(nlohmann::json& j, const Sim& sim, const InitialState& init) 
                  {"relative_change", initial > 0 ? (t.total() - initial) / initial : 0.0}};
 }
 
+/// summary.json "decomposition", on several ranks: the slabs and each rank's owned particles and
+/// ghosts at the end (the ghost count is the per-step communication volume). Collective.
+template <class Sim>
+void addDecompositionJson(nlohmann::json& j, const Sim& sim) {
+  const Decomposition* d = sim.decomposition();
+  if (!d) return;
+  std::vector<long long> mine{(long long)d->owned(), (long long)d->ghosts()};
+  Bytes b(sizeof(long long) * 2);
+  std::memcpy(b.data(), mine.data(), b.size());
+  nlohmann::json owned = nlohmann::json::array(), ghosts = nlohmann::json::array();
+  for (const Bytes& r : d->comm().allGather(b)) {
+    long long v[2];
+    std::memcpy(v, r.data(), sizeof v);
+    owned.push_back(v[0]);
+    ghosts.push_back(v[1]);
+  }
+  j["decomposition"] = {{"ranks", d->comm().size()}, {"communicator", d->comm().describe()},
+                        {"axis", std::string(1, "xyz"[d->slabs().axis])}, {"cuts_m", d->slabs().cut},
+                        {"halo_m", d->halo()}, {"owned", owned}, {"ghosts", ghosts}};
+}
+
 inline std::string finalTitle(const Scene& scene, long step, double time) {
   char b[96];
   std::snprintf(b, sizeof b, ", step %ld, t = %.17g s", step, time);
@@ -242,11 +272,13 @@ class SteppingLoop {
                      ? std::max(1L, long(std::llround(scene.run.checkpoint_interval / sim.dt())))
                      : 0,
                  scene.run.checkpoint_wall_interval) {
-    if (opt.resume.empty()) return;
-    sim_.restore(readCheckpoint(opt.resume));
-    if (!opt.quiet)
-      std::fprintf(stderr, "[dem] resumed from %s at step %ld (t = %.6g s)\n", opt.resume.c_str(), sim_.stepCount(),
-                   sim_.time());
+    if (!opt.resume.empty()) {
+      sim_.restore(readCheckpoint(opt.resume));
+      if (!opt.quiet)
+        std::fprintf(stderr, "[dem] resumed from %s at step %ld (t = %.6g s)\n", opt.resume.c_str(), sim_.stepCount(),
+                     sim_.time());
+    }
+    if (opt.comm) decompose(*opt.comm, opt.decomposition, opt.quiet);
   }
   /// One step, timed; GuardError gains the last good snapshot (`last_snap_time`, the writer's last).
   /// An embedding's hook (RunOptions::hook) sees the state before the step.
@@ -262,16 +294,19 @@ class SteppingLoop {
     }
   }
   /// After step s: the periodic checkpoint when due, and on a signal a checkpoint and Interrupted.
+  /// On several ranks both decisions are every rank's (a signal or the wall clock on one rank
+  /// stops or checkpoints them all, at the same step).
   void afterStep(long s) {
-    if (cadence_.due(s)) {
+    const std::uint32_t due = sim_.agree((cadence_.due(s) ? 1u : 0u) | (stopRequested() ? 2u : 0u));
+    if (due & 1u) {
       checkpoint();
       cadence_.written();
     }
-    if (stopRequested()) {
+    if (due & 2u) {
       checkpoint();
-      throw Interrupted("stopped by signal " + std::to_string(stopSignal()) + " at step " + std::to_string(s) +
-                        "; checkpoint written to " + path_ + "; continue with: dem run --resume " + path_ +
-                        " --out NEWDIR");
+      const std::string by = stopSignal() ? "signal " + std::to_string(stopSignal()) : std::string("a signal to another rank");
+      throw Interrupted("stopped by " + by + " at step " + std::to_string(s) + "; checkpoint written to " + path_ +
+                        "; continue with: dem run --resume " + path_ + " --out NEWDIR");
     }
   }
   const StepTimer& timer() const { return timer_; }
@@ -285,9 +320,34 @@ class SteppingLoop {
   /// particles, and a resumed run stores them by id and goes on bit for bit.
   void checkpoint() {
     Checkpoint c;
-    sim_.save(c);
+    sim_.saveWhole(c);  // the whole run's, from every rank when decomposed
     c.scene_text = scene_.text;
     writeCheckpoint(path_, inIdOrder(c));
+  }
+  /// Split the run over the ranks (after a resume: the checkpoint's whole state on every rank).
+  void decompose(const Comm& comm, DecompositionOptions d, bool quiet) {
+    if (d.axis < 0) {
+      // A drum along its axis when each slab is at least three large diameters thick (a thinner
+      // slab holds more ghosts than particles of its own), else across the flow (x); a box
+      // along its longest axis.
+      const Domain& dom = sim_.domain();
+      double rmax = 0;
+      for (const auto& sp : scene_.species) rmax = std::max(rmax, sp.radius);
+      d.axis = 0;
+      if (scene_.kind == SceneKind::Tumbler) {
+        if (dom.length(2) / comm.size() >= 3 * 2 * rmax) d.axis = 2;
+      } else {
+        for (int k = 1; k < 3; ++k)
+          if (dom.length(k) > dom.length(d.axis)) d.axis = k;
+      }
+    }
+    sim_.decompose(comm, d);
+    if (quiet) return;
+    const Slabs& sl = sim_.decomposition()->slabs();
+    std::string cuts;
+    for (const double c : sl.cut) cuts += (cuts.empty() ? "" : ", ") + std::to_string(c);
+    std::fprintf(stderr, "[dem] %s: slabs along %c (%s cuts) at [%s] m, halo %.4g m\n", comm.describe().c_str(),
+                 "xyz"[d.axis], d.even ? "even" : "weighted", cuts.c_str(), sim_.decomposition()->halo());
   }
   Sim& sim_;
   const Scene& scene_;

@@ -99,7 +99,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     drawDrumCrossSection(path, R, int(hs.n()), hs.x.data(), hs.radius.data(), hs.species.data(), title);
   };
   SteppingLoop<Sim> loop(sim, scene, opt, writer);  // resumes from --resume if given
-  hs.pull(sim.particles(), sim.liquid().film());
+  hs.pull(sim);
   analyse();
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
   const double dt = sim.dt();
@@ -136,7 +136,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     loop.step(last_snap_time);
     bool snap = s % snap_every == 0 || s == total || last;
     if (snap || ser) {
-      hs.pull(sim.particles(), sim.liquid().film());
+      hs.pull(sim);
       if (ser) analyse();
       if (check && stationaryNow()) {
         stopped_because = "stationary";
@@ -239,7 +239,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
     }
   }
   j["final_contacts"] = sim.contactCount();
-  j["final_listed_pairs"] = sim.contacts().n_slots;
+  j["final_listed_pairs"] = sim.listedPairs();
   const KineticEnergy ke = hs.kinetic();
   j["kinetic_energy"] = {{"translational", ke.translational}, {"rotational", ke.rotational}};
   j["final_kinetic_energy"] = ke.total();
@@ -252,6 +252,7 @@ void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt)
                 {"image", "drum.png"}, {"segregation_plot", "segregation.png"}, {"final_data", "final.data"},
                 {"radial_profile", "radial_profile.csv"}, {"radial_profile_plot", "radial_profile.png"}};
   addLiquidJson(j, sim, su.init);
+  addDecompositionJson(j, sim);
   j["accuracy"] = accuracyReport(scene, su.timestep.fraction);  // what these settings cost (issue 14)
   writeJsonAtomic(opt.out_dir + "/summary.json", j);
   if (!opt.quiet)

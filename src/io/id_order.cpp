@@ -52,6 +52,23 @@ std::vector<std::int64_t> byId(const std::vector<std::int64_t>& id, const std::s
 
 }  // namespace
 
+CheckpointRows checkpointRows(char section, const std::string& k) {
+  using R = CheckpointRows;
+  if (section == 'i') {
+    if (k == "particles/id" || k == "particles/species" || k == "contacts/build_id") return R::Particle;
+    if (k == "contacts/first" || k == "contacts/second") return R::Slot;
+    if (k == "contacts/offsets" || k == "contacts/tr_offsets" || k == "contacts/tr_slots") return R::List;
+  } else if (section == 'f') {
+    if (startsWith(k, "particles/") || k == "liquid/film" || k == "contacts/x_ref") return R::Particle;
+    if (k == "bodies/lid") return R::Scalar;
+  } else if (section == 'b') {
+    if (k == "history/walls" || (startsWith(k, "history/") && endsWith(k, "_walls"))) return R::Particle;
+    if (k == "history/pairs" || (startsWith(k, "history/") && endsWith(k, "_pairs"))) return R::Slot;
+    if (k == "walls") return R::Scalar;
+  }
+  throw std::logic_error("checkpoint key " + k + " is neither per particle nor per slot: add it to checkpointRows");
+}
+
 Checkpoint inIdOrder(const Checkpoint& c) {
   Checkpoint o = c;
   const auto& id = need(c, "particles/id");
@@ -96,8 +113,6 @@ Checkpoint inIdOrder(const Checkpoint& c) {
   for (auto& [k, v] : o.i64) {
     if (k == "particles/id" || k == "contacts/build_id") {
       std::iota(v.begin(), v.end(), std::int64_t(0));
-    } else if (k == "particles/species") {
-      v = permuteRows(c.i64.at(k), order, k);
     } else if (k == "contacts/offsets") {
       v = noff;
     } else if (k == "contacts/first") {
@@ -108,24 +123,24 @@ Checkpoint inIdOrder(const Checkpoint& c) {
       v = ntroff;
     } else if (k == "contacts/tr_slots") {
       v = ntr;
+    } else if (checkpointRows('i', k) == CheckpointRows::Particle) {
+      v = permuteRows(c.i64.at(k), order, k);
     } else {
-      throw std::logic_error("inIdOrder: checkpoint key " + k + " is neither per particle nor per slot: add it here");
+      throw std::logic_error("inIdOrder: checkpoint key " + k + " has no rule here");
     }
   }
   for (auto& [k, v] : o.f64) {
-    if (startsWith(k, "particles/") || k == "liquid/film") v = permuteRows(c.f64.at(k), order, k);
-    else if (k == "contacts/x_ref") v = permuteRows(c.f64.at(k), build_order, k);
-    else if (k != "bodies/lid")
-      throw std::logic_error("inIdOrder: checkpoint key " + k + " is neither per particle nor per slot: add it here");
+    const CheckpointRows rows = checkpointRows('f', k);
+    if (k == "contacts/x_ref") v = permuteRows(c.f64.at(k), build_order, k);
+    else if (rows == CheckpointRows::Particle) v = permuteRows(c.f64.at(k), order, k);
   }
   for (auto& [k, v] : o.bytes) {
-    if (k == "history/walls" || (startsWith(k, "history/") && endsWith(k, "_walls"))) {
+    const CheckpointRows rows = checkpointRows('b', k);
+    if (rows == CheckpointRows::Particle) {
       v = permuteRows(c.bytes.at(k), order, k);
-    } else if (k == "history/pairs" || (startsWith(k, "history/") && endsWith(k, "_pairs"))) {
+    } else if (rows == CheckpointRows::Slot) {
       if (ns == 0) continue;
       v = permuteRows(c.bytes.at(k), slot_order, k);
-    } else if (k != "walls") {
-      throw std::logic_error("inIdOrder: checkpoint key " + k + " is neither per particle nor per slot: add it here");
     }
   }
   return o;
