@@ -231,7 +231,8 @@ void addDecompositionJson(nlohmann::json& j, const Sim& sim) {
     ghosts.push_back(v[1]);
   }
   j["decomposition"] = {{"ranks", d->comm().size()}, {"communicator", d->comm().describe()},
-                        {"axis", std::string(1, "xyz"[d->slabs().axis])}, {"cuts_m", d->slabs().cut},
+                        {"axis", std::string(1, "xyz"[d->slabs().axis])}, {"periodic", d->slabs().periodic},
+                        {"cuts_m", d->slabs().cut},
                         {"halo_m", d->halo()}, {"owned", owned}, {"ghosts", ghosts}};
 }
 
