@@ -144,7 +144,10 @@ template <class Exec>
 void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3], typename Exec::memory_space>& x,
                     const Kokkos::View<real*, typename Exec::memory_space>& radius,
                     const Kokkos::View<gid_t*, typename Exec::memory_space>& gid, index_t n, const Domain& dom,
-                    double skin, ContactBuffers<typename Exec::memory_space>& buf) {
+                    double skin, ContactBuffers<typename Exec::memory_space>& buf, index_t owned = -1) {
+  // owned >= 0: particles [owned, n) are another rank's ghosts, whose pairs among themselves that
+  // rank lists; here only pairs with a particle below `owned`.
+  const index_t own = owned < 0 ? n : owned;
   using Range = Kokkos::RangePolicy<Exec>;
   const int chunk = 64;
   auto& L = buf.list;
@@ -171,6 +174,7 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                               for (index_t q = q0; q < q1; ++q) {
                                 const index_t j = cp(q);
                                 if (gid(j) <= gi) continue;  // each pair is tested once, by its lower gid
+                                if (i >= own && j >= own) continue;
                                 const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
                                 if (cut(xi, ri, xj, radius(j))) {
                                   if (up < cap) scr(row + size_t(up)) = j;
@@ -202,6 +206,7 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                              for (index_t q = q0; q < q1; ++q) {
                                const index_t j = cp(q);
                                if (gid(j) <= gi) continue;
+                               if (i >= own && j >= own) continue;
                                const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
                                if (cut(xi, ri, xj, radius(j))) second(u++) = j;
                              }
@@ -277,6 +282,7 @@ struct ContactDetector {
   ContactBuffers<memory_space> buf[2];
   int cur = 1;            ///< index of the current buffer
   long builds = 0;
+  index_t owned = -1;     ///< >= 0: particles from here on are ghosts (pairs of two ghosts not listed)
 
   explicit ContactDetector(double skin_ = 0) : skin(skin_) {}
 
@@ -316,7 +322,7 @@ struct ContactDetector {
   void detect(const Particles<memory_space>& p, const Domain& dom) {
     cur = 1 - cur;
     auto& b = buf[cur];
-    detectContacts<Exec>(cells, p.x, p.radius, p.gid, p.n, dom, skin + range, b);
+    detectContacts<Exec>(cells, p.x, p.radius, p.gid, p.n, dom, skin + range, b, owned);
     detail::ensureExtent(b.gid, p.n, "dem::ContactDetector::gid");
     detail::ensureExtent(b.x_ref, p.n, "dem::ContactDetector::x_ref");
     Kokkos::deep_copy(Exec(), b.gid, p.gid);

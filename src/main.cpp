@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <memory>
 #include <unistd.h>
 #include <iostream>
@@ -203,6 +206,15 @@ int main(int argc, char** argv) {
     std::cerr << "dem: error: " << e.what() << "\n";
     return 1;
   }
+#ifdef __GLIBC__
+  // A decomposed run reallocates a rank's arrays at every migration (its particle count changes).
+  // glibc would return every large block to the kernel (mmap) and fault its pages in again each
+  // time, with zeroing: a third of the migration's time (perf, 2 ranks). Keep them in the heap.
+  if (comm) {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  }
+#endif
   std::string scratch;
   std::string who;  // "(rank 2) " on messages from ranks other than 0
   if (comm) {

@@ -19,20 +19,21 @@
 //   guards      the overlap guard (every guard_every steps) and the per-particle guard where it is
 //               not fused into the gather
 //   communication  decomposed runs only (issue 16): the ghosts' refresh, the ranks' agreement on a
-//               rebuild and on the guards, the migration at a rebuild
+//               rebuild and on the guards
+//   migration   decomposed runs only: at a rebuild, particles and their histories to their new ranks
 #pragma once
 #include <array>
 #include <chrono>
 
 namespace dem {
 
-enum class Phase : int { Integrate, Detection, Remap, PairPass, Gather, Liquid, Guards, Comm, Count };
+enum class Phase : int { Integrate, Detection, Remap, PairPass, Gather, Liquid, Guards, Comm, Migrate, Count };
 
 class PhaseClock {
  public:
   static constexpr int count = int(Phase::Count);
   static const char* name(int k) {
-    static const char* names[count] = {"integrate", "detection", "remap", "pair_pass", "gather", "liquid", "guards", "communication"};
+    static const char* names[count] = {"integrate", "detection", "remap", "pair_pass", "gather", "liquid", "guards", "communication", "migration"};
     return names[k];
   }
   /// Laps count between start() and stop() only (a rebuild or force pass outside a step, e.g. in

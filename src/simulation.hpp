@@ -166,21 +166,21 @@ class Simulation {
     if (has_bodies_) {
       lid_.halfKick(prm_.dt, time_, walls_);
       kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/true);
-    } else if (prm_.fuse_particle_passes && det_.tracks(p_) && !dd_) {
-      displacement = kickDriftDisplacement<Exec>(p_, real(prm_.dt), det_.xRef(), dom_);
+    } else if (prm_.fuse_particle_passes && det_.tracks(p_)) {
+      displacement = kickDriftDisplacement<Exec>(own(), real(prm_.dt), det_.xRef(), dom_);
     } else {
-      kickDrift<Exec>(p_, real(prm_.dt));
+      kickDrift<Exec>(own(), real(prm_.dt));
     }
     advanceWalls();
     clock_.lap(exec_, Phase::Integrate);
-    if (dd_) refreshGhosts();  // the ghosts' kick-drift is their owners', not this rank's
+    if (dd_) refreshGhosts();  // the ghosts move with their owners
     clock_.lap(exec_, Phase::Comm);
     bool again = displacement >= 0 ? det_.needsRebuildAfter(displacement) : det_.needsRebuild(p_, dom_);
     if (dd_) {
       again = agree(again ? 1u : 0u) != 0;  // exact: one particle anywhere decides
       clock_.lap(exec_, Phase::Comm);
       if (again) migrate();
-      clock_.lap(exec_, Phase::Comm);
+      clock_.lap(exec_, Phase::Migrate);
     }
     if (again) rebuild(false);
     clock_.lap(exec_, Phase::Detection);
@@ -195,7 +195,7 @@ class Simulation {
       lid_.halfKick(prm_.dt, time_, walls_);
       kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/false);
     } else if (!fuse) {
-      kick<Exec>(p_, real(prm_.dt));
+      kick<Exec>(own(), real(prm_.dt));
     }
     time_ += prm_.dt;
     ++step_;
@@ -254,12 +254,11 @@ class Simulation {
   /// guard_every steps) a contact is deeper than max_overlap_fraction of the smaller radius.
   /// `fused`: the per-particle guard ran inside this step's gather and found `fused_bad` (-1:
   /// none); else it is a pass of its own, here.
-  /// Decomposed: the particle guard looks at this rank's own particles (the ghosts' second kick
-  /// is not theirs), and every rank stops when any rank's guard fires.
+  /// Decomposed: the particle guard looks at this rank's own particles, and every rank stops when
+  /// any rank's guard fires.
   void checkGuards(bool fused, index_t fused_bad) const {
     if (!prm_.guards) return;
-    index_t bad = fused ? fused_bad : firstBadParticle<Exec>(p_, dom_, walls_, real(prm_.escape_fraction));
-    if (dd_ && bad >= index_t(dd_->owned())) bad = -1;  // the lowest bad index: an owned one first
+    const index_t bad = fused ? fused_bad : firstBadParticle<Exec>(own(), dom_, walls_, real(prm_.escape_fraction));
     index_t s = -1;
     if (prm_.guard_every > 0 && step_ % prm_.guard_every == 0)
       s = firstDeepContact<Exec>(p_, cl_, dom_, real(prm_.max_overlap_fraction));
@@ -340,6 +339,14 @@ class Simulation {
 
  private:
   // --- several ranks (src/simulation_parallel.hpp) ---
+  /// The particles this process integrates: all of them, or a rank's owned ones (stored first;
+  /// the ghosts' forces, kicks and wall histories are their owners' business, and the ghosts' state
+  /// is refreshed from the owners every step).
+  Particles<mem> own() const {
+    Particles<mem> q = p_;
+    if (dd_) q.n = index_t(dd_->owned());
+    return q;
+  }
   void restoreResized(const Checkpoint& c);
   void migrate();
   void refreshGhosts();
@@ -368,7 +375,7 @@ class Simulation {
     pairForces<Exec>(p_, cl_, dom_, mat_, model_, real(prm_.dt), hist_, slot_forces_, fx);
     clock_.lap(exec_, Phase::PairPass);
     const GatherTail tail{fuse_tail, fuse_tail && prm_.guards, dom_, real(prm_.escape_fraction)};
-    const index_t bad = gatherForces<Exec>(p_, cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt),
+    const index_t bad = gatherForces<Exec>(own(), cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt),
                                            wall_hist_, wall_load_, record_walls, fx, tail);
     clock_.lap(exec_, Phase::Gather);
     liquid_.exchange(p_, cl_, coh_h_);

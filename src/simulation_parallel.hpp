@@ -42,6 +42,7 @@ void Simulation<Exec, ModelT>::restoreResized(const Checkpoint& c) {
   p_.allocate(index_t(c.i64.at("particles/id").size()));
   restore(c);
   det_.keyByIndex(p_.n);  // the history remap's key: dense local indices (the ids are a sparse subset)
+  det_.owned = index_t(dd_->owned());  // no pairs of two ghosts in this rank's lists
   if (record_walls_ || has_bodies_) allocateWallLoads();
 }
 

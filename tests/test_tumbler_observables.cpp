@@ -385,7 +385,7 @@ TEST(TumblerObservables, DriverWritesTheObservablesAndStopsAtTheCapOrWhenStation
   const auto& tm = a["timing"];
   ASSERT_TRUE(tm.contains("phases"));
   double sum = 0;
-  for (const char* ph : {"integrate", "detection", "remap", "pair_pass", "gather", "liquid", "guards", "communication"}) {
+  for (const char* ph : {"integrate", "detection", "remap", "pair_pass", "gather", "liquid", "guards", "communication", "migration"}) {
     ASSERT_TRUE(tm["phases"].contains(ph)) << ph;
     EXPECT_GE(tm["phases"][ph]["seconds"].get<double>(), 0.0) << ph;
     sum += tm["phases"][ph]["seconds"].get<double>();

@@ -59,14 +59,17 @@ Checkpoint Decomposition::fromFull(const Checkpoint& whole) {
     if (own || ghost) {
       rows.push_back(std::int64_t(i));
       owned.push_back(own ? 1 : 0);
-      keep[i] = 1;
+      keep[i] = own ? 2 : 1;
     }
   }
+  // the listed pairs of this rank's own particles (two ghosts' pairs are their owners' to list)
   const auto& first = whole.i64.at("contacts/first");
   const auto& second = whole.i64.at("contacts/second");
   std::vector<std::int64_t> slots;
-  for (size_t s = 0; s < first.size(); ++s)
-    if (keep.at(size_t(first[s])) && keep.at(size_t(second[s]))) slots.push_back(std::int64_t(s));
+  for (size_t s = 0; s < first.size(); ++s) {
+    const int a = keep.at(size_t(first[s])), b = keep.at(size_t(second[s]));
+    if (a && b && (a == 2 || b == 2)) slots.push_back(std::int64_t(s));
+  }
   std::vector<Bytes> mine(size_t(comm_.size()));
   mine[size_t(me)] = packPiece(extractPiece(whole, rows, owned, slots));
   return assembleAndPlan(mine, whole, "contacts/x_ref");

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "io/id_order.hpp"
@@ -168,8 +169,9 @@ Checkpoint assemblePieces(const std::vector<Piece>& pieces, const Checkpoint& li
   std::stable_partition(src.begin(), src.end(), [](const Src& s) { return s.owned; });
   const size_t n = src.size();
   n_owned = std::int64_t(std::count_if(src.begin(), src.end(), [](const Src& s) { return s.owned; }));
-  std::map<std::int64_t, std::int64_t> local;  // id -> storage index
-  for (size_t i = 0; i < n; ++i) local[src[i].id] = std::int64_t(i);
+  std::unordered_map<std::int64_t, std::int64_t> local;  // id -> storage index
+  local.reserve(n);
+  for (size_t i = 0; i < n; ++i) local.emplace(src[i].id, std::int64_t(i));
 
   // The slots among them, once per (id, id), as the detection orders them.
   struct Slot { std::int64_t a, b, ga, gb; size_t piece, row; };
@@ -203,12 +205,13 @@ Checkpoint assemblePieces(const std::vector<Piece>& pieces, const Checkpoint& li
         continue;  // rebuilt below
       const bool per_slot = kind == CheckpointRows::Slot;
       const size_t w = rowWidth(pieces, rows_of, k, per_slot);
+      std::vector<decltype(rows_of(pieces[0], k))> in(pieces.size());  // each piece's array, looked up once
+      for (size_t q = 0; q < pieces.size(); ++q) in[q] = rows_of(pieces[q], k);
       v.assign((per_slot ? ns : n) * w, {});
       for (size_t t = 0; t < (per_slot ? ns : n); ++t) {
         const size_t q = per_slot ? slots[t].piece : src[t].piece, r = per_slot ? slots[t].row : src[t].row;
-        const auto* in = rows_of(pieces[q], k);
-        if (!in || in->size() < (r + 1) * w) throw std::runtime_error("a decomposition message lacks " + k);
-        std::copy_n(in->begin() + std::ptrdiff_t(r * w), w, v.begin() + std::ptrdiff_t(t * w));
+        if (!in[q] || in[q]->size() < (r + 1) * w) throw std::runtime_error("a decomposition message lacks " + k);
+        std::copy_n(in[q]->begin() + std::ptrdiff_t(r * w), w, v.begin() + std::ptrdiff_t(t * w));
       }
     }
   };
