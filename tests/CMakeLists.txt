@@ -38,6 +38,15 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/science/check_run_state.py
                    --dem $<TARGET_FILE:dem> --work ${CMAKE_CURRENT_BINARY_DIR}/run_state_roundtrip)
   set_tests_properties(science.run_state_roundtrip PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 300)
+  # The MPI scaling benchmark (bench/mpi/scaling.py) in quick mode: it runs, the runs agree bit for
+  # bit, the table is printed. Where the build has MPI and mpirun is installed.
+  find_program(DEM_MPIRUN mpirun)
+  if(DEM_ENABLE_MPI AND DEM_MPIRUN)
+    add_test(NAME bench.mpi_scaling_quick
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/mpi/scaling.py --quick --dem $<TARGET_FILE:dem>
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_scaling_quick)
+    set_tests_properties(bench.mpi_scaling_quick PROPERTIES ENVIRONMENT "OMP_PROC_BIND=false" TIMEOUT 300)
+  endif()
   # The shear-cell study in quick mode (bench/science/shear_study.py): every case 0.05 s of shearing; fails
   # when a run fails, a pair is missing from the table or a figure is missing.
   add_test(NAME science.shear_study_quick

@@ -3,13 +3,14 @@
 (issue 16; docs/performance.md "Several processes").
 
 For each case it runs, alternated `--repeats` times: one process with 1 thread, one process with
-2 OpenMP threads, and `mpirun -np 2` with 1 thread per rank (and more ranks with --ranks), all on
-the same binary; it checks that every run ends in the same checkpoint bytes, and reports the
-median particle-steps/s of the stepping loop (summary.json timing) and each rank's owned
-particles and ghosts. The model: per step each rank sends and receives its ghosts' positions,
-velocities and spins (72 B each in double precision) to its two neighbours and takes part in
-three allreduces; from the measured ghost fraction it predicts the parallel efficiency at larger
-rank counts for a given network latency and bandwidth.
+2 OpenMP threads, and `mpirun -np 2` with 1 thread per rank (more with --ranks), all on the same
+binary; it checks that every run ends in the same final.data bytes, and reports the median
+particle-steps/s of the stepping loop (summary.json timing) and each rank's owned particles and
+ghosts. The model takes the 2-rank run's step apart (the perfectly shared work, the work that
+grows with the cut faces: pairs across a cut done on both sides, ghosts in the detection,
+migration; the exchange) and predicts the efficiency of an interior slab at 8, 64 and 512 ranks
+with the same particles per rank, on two kinds of network (latency, bandwidth; 72 B per ghost
+per step, three allreduces).
 
   bench/mpi/scaling.py --dem build/openmp/dem --out /tmp/scaling          # the default cases
   bench/mpi/scaling.py --quick ...                                          # CI smoke: tiny runs
@@ -61,7 +62,7 @@ def main():
         configs = [("1 process, 1 thread", 0, 1), ("1 process, 2 threads", 0, 2)] + \
                   [("%d ranks x 1 thread" % r, r, 1) for r in a.ranks]
         rates = {c[0]: [] for c in configs}
-        dec, digests = {}, set()
+        dec, digests, dec_phases = {}, set(), {}
         for k in range(reps):
             for label, ranks, threads in configs:
                 out = os.path.join(a.out, "%s-%d-%d-%d" % (name.split()[0], ranks, threads, k))
@@ -70,6 +71,11 @@ def main():
                 rates[label].append(s["timing"]["particle_steps_per_second"])
                 if "decomposition" in s:
                     dec[label] = s["decomposition"]
+                    t = s["timing"]
+                    dec_phases.setdefault(label, []).append(
+                        {"loop_s_per_step": t["loop_seconds"] / t["steps"],
+                         "communication": 1e-9 * t["phases"]["communication"]["ns_per_step"]})
+        dec_phases = {k: {f: statistics.median(r[f] for r in v) for f in v[0]} for k, v in dec_phases.items()}
         if len(digests) != 1:
             sys.exit("%s: the runs did not end in the same state (%d different final.data)" % (name, len(digests)))
         n = s["particles"]
@@ -85,24 +91,33 @@ def main():
             g = sum(d["ghosts"]) / max(1, sum(d["owned"]))
             print("  %s: owned %s, ghosts %s (%.2f ghosts per owned particle), cuts %s" %
                   (label, d["owned"], d["ghosts"], g, ["%.4g" % c for c in d["cuts_m"]]))
-            # Weak scaling: every rank keeps the m = N/2 particles it has here. An interior slab has
-            # two cut faces where a slab here has `faces` (1 on a walled axis, 2 on a periodic one),
-            # so it holds g_i = g * 2 / faces ghosts per owned particle and computes their pairs too:
-            # (1 + g_i) m particle-steps at the one-thread rate tau. Per step it exchanges 72 B per
-            # ghost with its two neighbours and joins three allreduces (latency L log2 P).
+            # Weak scaling, from this run's phases. Every rank keeps the m = N/2 particles it has
+            # here. Of a rank's step time here, t_ideal = t1/2 is the perfectly shared work; the
+            # rest (pairs across a cut computed on both sides, detection over ghosts, migration,
+            # the shared-memory exchange) grows with the number of cut faces: an interior slab has
+            # two where a slab here has `faces` (1 on a walled axis, 2 on a periodic one). On a
+            # network each step also sends 72 B per ghost (two neighbours, latency L, bandwidth B)
+            # and waits for three allreduces (L log2 P).
+            ph = dec_phases[label]
             faces = 2 if d.get("periodic", False) else 1
-            gi = g * 2 / faces
+            grow = 2 / faces
+            t1 = n / base                                   # s per step, one thread, whole bed
+            t_ideal = t1 / 2
+            t_here = ph["loop_s_per_step"]
+            overhead = max(0.0, t_here - t_ideal - ph["communication"])   # ghost work + migration
+            gi = g * grow
             m = n / 2
-            tau = 1 / base
             row.setdefault("model", {})[label] = []
             for lat, bw, net in ((2e-6, 10e9, "InfiniBand-class (2 us, 10 GB/s)"), (30e-6, 1.25e9, "10 GbE (30 us, 1.25 GB/s)")):
                 eff = []
                 for P in (8, 64, 512):
-                    comm = 2 * (lat + 72 * gi * m / 2 / bw) + 3 * lat * max(1, (P - 1).bit_length())
-                    eff.append(m * tau / ((1 + gi) * m * tau + comm))
+                    t_net = 2 * (lat + 72 * gi * m / 2 / bw) + 3 * lat * max(1, (P - 1).bit_length())
+                    eff.append(t_ideal / (t_ideal + grow * overhead + t_net))
                 row["model"][label].append({"network": net, "efficiency_8_64_512": eff})
                 print("    weak-scaling model, %s, %d particles per rank: efficiency at 8 / 64 / 512 ranks %s" %
                       (net, m, " / ".join("%.2f" % e for e in eff)))
+            print("    (here per step: ideal %.1f us, ghost work + migration %.1f us, exchange %.1f us; interior slabs x%.0f)" %
+                  (1e6 * t_ideal, 1e6 * overhead, 1e6 * ph["communication"], grow))
     if a.json:
         json.dump(results, open(a.json, "w"), indent=1)
 
