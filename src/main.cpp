@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
       const char* tmp = std::getenv("TMPDIR");
       std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/dem-rank-XXXXXX";
       if (!mkdtemp(tmpl.data())) {
-        std::cerr << "dem: error " << who << ": cannot create a scratch directory " << tmpl << "\n";
+        std::cerr << "dem: error: " << who << "cannot create a scratch directory " << tmpl << "\n";
         comm->abort(1);
       }
       scratch = tmpl;

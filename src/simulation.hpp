@@ -35,6 +35,7 @@
 #include "kernels/guards.hpp"
 #include "kernels/history_remap.hpp"
 #include "kernels/integrate.hpp"
+#include "io/id_order.hpp"
 #include "kernels/reorder.hpp"
 #include "parallel/decomposition.hpp"
 
@@ -237,11 +238,9 @@ class Simulation {
     std::vector<real> rows(h.data(), h.data() + size_t(n) * h.extent(1));
     std::vector<std::int64_t> ids(g.data(), g.data() + n);
     if (dd_) gatherRows(rows, ids);
-    std::vector<index_t> order(ids.size(), -1);  // ids are 0..n-1 (fillParticles)
-    for (size_t i = 0; i < ids.size(); ++i) order.at(size_t(ids[i])) = index_t(i);
     std::vector<WallLoad> out(size_t(walls_.count()));
     const size_t w = h.extent(1);
-    for (const index_t i : order)
+    for (const std::int64_t i : storageOrderById([&](size_t k) { return ids[k]; }, ids.size()))
       for (int k = 0; k < walls_.count(); ++k) {
         const size_t c = size_t(wall_load_columns * k);
         for (int d = 0; d < 3; ++d) out[size_t(k)].force[d] += double(rows[size_t(i) * w + c + size_t(d)]);

@@ -185,8 +185,12 @@ TEST(Decomposition, EveryParticleIsOwnedOnceAndEveryRankHasThePairsOfItsParticle
     EXPECT_GT(owned[size_t(r)], 0) << "rank " << r;
     const auto& id = local[size_t(r)].i64.at("particles/id");
     for (std::int64_t i = 0; i < std::int64_t(id.size()); ++i) {
-      if (i < owned[size_t(r)]) EXPECT_TRUE(owner.emplace(id[size_t(i)], r).second) << "id " << id[size_t(i)] << " owned twice";
-      if (i > 0 && i != owned[size_t(r)]) EXPECT_LT(id[size_t(i - 1)], id[size_t(i)]) << "not by id";
+      if (i < owned[size_t(r)]) {
+        EXPECT_TRUE(owner.emplace(id[size_t(i)], r).second) << "id " << id[size_t(i)] << " owned twice";
+      }
+      if (i > 0 && i != owned[size_t(r)]) {
+        EXPECT_LT(id[size_t(i - 1)], id[size_t(i)]) << "not by id";
+      }
     }
   }
   EXPECT_EQ(owner.size(), wid.size());

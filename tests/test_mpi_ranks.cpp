@@ -96,8 +96,9 @@ TEST(MpiRanks, ATumblerIsBitwiseTheSameOnOneTwoAndThreeRanks) {
       owned += o.get<long>();
     }
     EXPECT_EQ(owned, js["particles"].get<long>());
-    if (np > 1)
+    if (np > 1) {
       for (const auto& g : j["decomposition"]["ghosts"]) EXPECT_GT(g.get<long>(), 0);
+    }
     // the global figures, summed over the ranks: exactly the one-process run's
     for (const char* k : {"final_contacts", "final_listed_pairs", "final_interacting_pairs", "neighbour_rebuilds",
                           "final_drum_torque_Nm", "final_intensity_of_segregation", "final_kinetic_energy"})
@@ -126,6 +127,32 @@ TEST(MpiRanks, AnEmptyRankAndCutsAlongTheDrumAxisChangeNothing) {
   // along the periodic drum axis: slabs thinner than the halo, every particle a ghost somewhere
   run(2, kScene + kSets + "0.02 --slab-axis z", axis);
   EXPECT_EQ(firstDivergence(ref, axis), "");
+}
+
+TEST(MpiRanks, SigtermStopsEveryRankWithOneCheckpointThatResumesOnOneProcess) {
+  if (!haveMpirun()) GTEST_SKIP() << "no MPI in this build or no mpirun";
+  // Two ranks, a run far longer than the test: SIGTERM to mpirun once the run is stepping (a few
+  // series rows written). mpirun passes the signal to both ranks; they agree on one step, write
+  // one checkpoint and stop. (mpirun's own exit status after a signal is its own, not 130.)
+  const std::string sig = dir("sigterm"), resumed = dir("sigterm_resumed"), ref = dir("sigterm_ref");
+  const std::string cmd =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 " + std::string(DEM_BINARY) +
+      " run " + kScene + kSets + "2 --set run.series_interval=0.002 --slab-axis x --backend serial --quiet --out " + sig +
+      " > " + sig + ".log 2>&1 & pid=$!; "
+      "for k in $(seq 600); do [ $(cat " + sig + "/series.csv 2>/dev/null | wc -l) -gt 4 ] && break; sleep 0.1; done; "
+      "kill -TERM $pid; wait $pid";
+  std::system(cmd.c_str());
+  std::ifstream in(sig + ".log");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(text.find("stopped by signal 15"), std::string::npos) << text;
+  ASSERT_TRUE(fs::exists(sig + "/checkpoint.h5")) << text;
+  const long stopped = long(dem::readCheckpoint(sig + "/checkpoint.h5").step);
+  // On from there without mpirun, to 0.1 rev; the same as never stopping.
+  run(0, "--resume " + sig + "/checkpoint.h5 --set tumbler.revolutions=0.1", resumed);
+  run(0, kScene + kSets + "0.1", ref);
+  const auto a = dem::readCheckpoint(ref + "/checkpoint.h5");
+  EXPECT_LT(stopped, long(a.step)) << "the signal came after the compared end";
+  EXPECT_EQ(firstDifference(a, dem::readCheckpoint(resumed + "/checkpoint.h5")), "");
 }
 
 TEST(MpiRanks, ScenesThatRunOnOneProcessOnlySaySo) {

@@ -63,18 +63,7 @@ struct HostState {
   void pull(const P& p, const Kokkos::View<real*, typename Sim::mem>& film = {}) {
     Kokkos::fence();
     const auto g = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
-    const size_t n = g.extent(0);
-    order_.assign(n, index_t(-1));
-    bool dense = true;  // ids 0..n-1: place each row at its id; otherwise sort by id
-    for (size_t i = 0; i < n && dense; ++i) {
-      const gid_t k = g(i);
-      dense = k >= 0 && size_t(k) < n && order_[size_t(k)] < 0;
-      if (dense) order_[size_t(k)] = index_t(i);
-    }
-    if (!dense) {
-      std::iota(order_.begin(), order_.end(), index_t(0));
-      std::stable_sort(order_.begin(), order_.end(), [&](index_t a, index_t b) { return g(a) < g(b); });
-    }
+    order_ = storageOrderById(g, g.extent(0));
     put(x, p.x); put(v, p.v); put(w, p.w); put(f, p.f); put(t, p.t);
     put(radius, p.radius); put(mass, p.mass); put(species, p.species); put(gid, p.gid);
     if (film.extent(0) > 0) put(liquid, film);
@@ -114,7 +103,7 @@ struct HostState {
   }
 
  private:
-  std::vector<index_t> order_;  ///< row k of the copy = storage index order_[k]
+  std::vector<std::int64_t> order_;  ///< row k of the copy = storage index order_[k]
   /// dst row k <- src row order_[k] (dst reallocated when the particle count changed).
   template <class D, class S>
   void put(D& dst, const S& src) {

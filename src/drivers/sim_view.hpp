@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "io/id_order.hpp"
 #include "simulation.hpp"
 #include "step_hook.hpp"
 
@@ -26,9 +27,7 @@ class SimView final : public StepView {
     const auto sp = mirror(p.species);
     const auto gid = mirror(p.gid);
     const size_t n = size_t(p.n);
-    std::vector<index_t> order(n);
-    std::iota(order.begin(), order.end(), index_t(0));
-    std::sort(order.begin(), order.end(), [&](index_t a, index_t b) { return gid(a) < gid(b); });
+    const std::vector<std::int64_t> order = storageOrderById(gid, n);
     ParticleArrays a;
     a.id.resize(n); a.radius.resize(n); a.mass.resize(n); a.species.resize(n);
     for (auto* vec : {&a.position, &a.velocity, &a.angular_velocity, &a.force, &a.torque}) vec->resize(3 * n);
