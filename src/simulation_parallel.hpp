@@ -145,24 +145,17 @@ void Simulation<Exec, ModelT>::wholeParticles(Particles<mem>& out, View<real*>& 
   const Checkpoint c = dd_->gatherWhole(local, /*slots=*/false);
   const index_t n = index_t(c.i64.at("particles/id").size());
   out.allocate(n);
-  auto f64 = [&](const char* k, const auto& v) {
+  auto load = [&](const auto& section, const char* k, const auto& v) {
     auto h = Kokkos::create_mirror_view(v);
-    const auto& src = c.f64.at(k);
+    const auto& src = section.at(k);
     using T = typename decltype(h)::value_type;
     for (size_t q = 0; q < h.span(); ++q) h.data()[q] = T(src.at(q));
     Kokkos::deep_copy(v, h);
   };
-  auto i64 = [&](const char* k, const auto& v) {
-    auto h = Kokkos::create_mirror_view(v);
-    const auto& src = c.i64.at(k);
-    using T = typename decltype(h)::value_type;
-    for (size_t q = 0; q < h.span(); ++q) h.data()[q] = T(src.at(q));
-    Kokkos::deep_copy(v, h);
-  };
-  f64("particles/x", out.x); f64("particles/v", out.v); f64("particles/w", out.w);
-  f64("particles/f", out.f); f64("particles/t", out.t); f64("particles/radius", out.radius);
-  f64("particles/mass", out.mass); f64("particles/inertia", out.inertia);
-  i64("particles/species", out.species); i64("particles/id", out.gid);
+  load(c.f64, "particles/x", out.x); load(c.f64, "particles/v", out.v); load(c.f64, "particles/w", out.w);
+  load(c.f64, "particles/f", out.f); load(c.f64, "particles/t", out.t); load(c.f64, "particles/radius", out.radius);
+  load(c.f64, "particles/mass", out.mass); load(c.f64, "particles/inertia", out.inertia);
+  load(c.i64, "particles/species", out.species); load(c.i64, "particles/id", out.gid);
   film = View<real*>();
 }
 
