@@ -3,9 +3,11 @@
 //
 // Grid: per axis n_k = floor(L_k / (h_min (1 + 1e-10))) cells (at least 1) of size h_k = L_k / n_k
 // >= h_min, so any pair closer than h_min lies in the same or adjacent cells (the 1e-10 margin
-// absorbs rounding in the cell coordinate). Periodic axes wrap coordinates into [lo, hi) and need
-// n_k >= 3 (otherwise the 27 neighbour cells would repeat); non-periodic axes clamp outliers into
-// the edge cells (clamping is monotone, so adjacency is preserved). Cell id = ix + nx (iy + ny iz).
+// absorbs rounding in the cell coordinate). Periodic axes wrap coordinates into [lo, hi) and must
+// be >= 3 h_min long; non-periodic axes clamp outliers into the edge cells (clamping is monotone,
+// so adjacency is preserved). Cell id = ix + nx (iy + ny iz). The contact search bins in cells
+// finer than its cutoff (build's `fraction`) and visits the cells within each particle's reach
+// (forEachCellWithin); forEachNeighborCell's 27 cells need fraction 1.
 #pragma once
 #include <Kokkos_Core.hpp>
 #include <stdexcept>
@@ -92,37 +94,69 @@ struct CellList {
     }
   }
 
-  /// Calls f(q0, q1) for ranges [q0, q1) of cell_particles covering the same (up to) 27 cells as
-  /// forEachNeighborCell: cells are stored x-fastest, so the three cells of a row dx = -1..1 are
-  /// one contiguous range unless the row wraps or meets a non-periodic edge (then one range per
-  /// cell). 9 ranges instead of 27 loops in the interior.
+  /// Calls f(q0, q1) for ranges [q0, q1) of cell_particles that cover, each cell once, every cell
+  /// that can hold a particle within distance `reach` of the point xi (minimum image): per axis the
+  /// cells of [xi - reach, xi + reach]; rows (y, z) whose cells lie farther than reach are skipped
+  /// and each row's x range is trimmed to the sphere. Conservative: coord() is monotone, edge cells
+  /// of a non-periodic axis extend to infinity, and an axis the span covers whole is not pruned.
+  /// Any cell size works (cells smaller than the cutoff give fewer candidates per particle).
   template <class F>
-  KOKKOS_INLINE_FUNCTION void forEachNeighborRange(index_t c, const F& f) const {
-    const int cx = c % ncell[0], cy = (c / ncell[0]) % ncell[1], cz = c / (ncell[0] * ncell[1]);
-    const bool interior_x = cx >= 1 && cx + 1 < ncell[0];
-    for (int dz = -1; dz <= 1; ++dz) {
-      int z = cz + dz;
-      if (!wrapOrSkip(2, z)) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        int y = cy + dy;
-        if (!wrapOrSkip(1, y)) continue;
-        if (interior_x) {
-          f(cell_offsets(cellIndex(cx - 1, y, z)), cell_offsets(cellIndex(cx + 1, y, z) + 1));
-          continue;
+  KOKKOS_INLINE_FUNCTION void forEachCellWithin(const double xi[3], double reach, const F& f) const {
+    int c0[3], c1[3];
+    bool whole[3];
+    double t[3];
+    for (int k = 0; k < 3; ++k) {
+      t[k] = (xi[k] - lo[k]) * inv_h[k];
+      const double nk = double(ncell[k]), rk = reach * inv_h[k];
+      const double a = t[k] - rk, b = t[k] + rk;
+      // At most ncell cells (each once after the wrap), within one box length: else the whole
+      // axis (also for NaN and far outliers).
+      whole[k] = !(b - a < nk - 1.0) || !(a >= -nk && b < 2.0 * nk);
+      c0[k] = whole[k] ? 0 : clampCell(k, int(math::floor(a)));
+      c1[k] = whole[k] ? ncell[k] - 1 : clampCell(k, int(math::floor(b)));
+    }
+    const double r2 = reach * reach;
+    for (int z = c0[2]; z <= c1[2]; ++z) {
+      const double gz = axisGap(2, z, t[2], whole[2]);
+      const double rz = r2 - gz * gz;
+      if (rz < 0.0) continue;
+      const int zw = wrapped(2, z);
+      for (int y = c0[1]; y <= c1[1]; ++y) {
+        const double gy = axisGap(1, y, t[1], whole[1]);
+        const double ry = rz - gy * gy;
+        if (ry < 0.0) continue;
+        const int yw = wrapped(1, y);
+        int x0 = c0[0], x1 = c1[0];
+        if (!whole[0]) {  // trim the row to the sphere's chord at this (y, z)
+          const double rx = math::sqrt(ry) * inv_h[0];
+          const int a = clampCell(0, int(math::floor(t[0] - rx))), b = clampCell(0, int(math::floor(t[0] + rx)));
+          x0 = a > x0 ? a : x0;
+          x1 = b < x1 ? b : x1;
+          if (x0 > x1) continue;
         }
-        for (int dx = -1; dx <= 1; ++dx) {
-          int xx = cx + dx;
-          if (!wrapOrSkip(0, xx)) continue;
-          const index_t c2 = cellIndex(xx, y, z);
-          f(cell_offsets(c2), cell_offsets(c2 + 1));
+        const index_t row = ncell[0] * (yw + ncell[1] * zw);
+        const int nx = ncell[0];
+        // Cells x0..x1 of the row (unwrapped, fewer than nx + 1): one range, or two across the wrap.
+        if (x0 < 0 && x1 >= 0) {
+          f(cell_offsets(row + x0 + nx), cell_offsets(row + nx));
+          x0 = 0;
+        } else if (x0 < nx && x1 >= nx) {
+          f(cell_offsets(row + x0), cell_offsets(row + nx));
+          x0 = 0;
+          x1 -= nx;
         }
+        const int w0 = wrapped(0, x0), w1 = wrapped(0, x1);
+        f(cell_offsets(row + w0), cell_offsets(row + w1 + 1));
       }
     }
   }
 
-  /// Bin x(0..n-1). Throws std::runtime_error (host) for a periodic axis with < 3 cells.
-  void build(const View<double* [3]>& x, index_t n, const Domain& dom, double min_cell_size) {
+  /// Bin x(0..n-1) in cells of about min_cell_size x fraction (fraction in (0, 1]: finer cells for
+  /// forEachCellWithin; the 27-cell neighbourhoods need fraction 1). Throws std::runtime_error
+  /// (host) for a periodic axis shorter than 3 x min_cell_size.
+  void build(const View<double* [3]>& x, index_t n, const Domain& dom, double min_cell_size, double fraction = 1.0) {
     if (!(min_cell_size > 0)) throw std::runtime_error("dem::CellList: min_cell_size must be > 0");
+    if (!(fraction > 0 && fraction <= 1)) throw std::runtime_error("dem::CellList: fraction must be in (0, 1]");
     const char* axis = "xyz";
     int nc_k[3];
     index_t total = 1;
@@ -130,14 +164,14 @@ struct CellList {
       const double L = dom.length(k);
       if (!(L > 0)) throw std::runtime_error(std::string("dem::CellList: box length along ") +
                                              axis[k] + " must be > 0");
-      double nk = math::floor(L / (min_cell_size * (1.0 + 1e-10)));
-      nk = nk < 1 ? 1 : (nk > 1024 ? 1024 : nk);  // cap keeps n_cells in index_t range
-      nc_k[k] = int(nk);
-      if (dom.periodic[k] && nc_k[k] < 3)
+      if (dom.periodic[k] && math::floor(L / (min_cell_size * (1.0 + 1e-10))) < 3)
         throw std::runtime_error(std::string("dem::CellList: periodic axis ") + axis[k] +
                                  " has length " + std::to_string(L) + " < 3 x cell size " +
                                  std::to_string(min_cell_size) +
                                  "; enlarge the periodic box or reduce the largest radius/skin");
+      double nk = math::floor(L / (min_cell_size * fraction * (1.0 + 1e-10)));
+      nk = nk < 1 ? 1 : (nk > 1024 ? 1024 : nk);  // cap keeps n_cells in index_t range
+      nc_k[k] = int(nk);
       total *= nc_k[k];
     }
     // A sparse system in a big box (two impacting spheres, a drum with few particles) would
@@ -219,6 +253,24 @@ struct CellList {
   }
 
  private:
+  /// On a non-periodic axis, c clamped into the cells (outliers live in the edge cells).
+  KOKKOS_INLINE_FUNCTION int clampCell(int k, int c) const {
+    if (periodic[k]) return c;
+    return c < 0 ? 0 : (c >= ncell[k] ? ncell[k] - 1 : c);
+  }
+  /// Cell c's index along axis k after the periodic wrap (c within one box length of the box).
+  KOKKOS_INLINE_FUNCTION int wrapped(int k, int c) const {
+    return c < 0 ? c + ncell[k] : (c >= ncell[k] ? c - ncell[k] : c);
+  }
+  /// Distance [m] along axis k from the point at cell coordinate t to the cell at (unwrapped)
+  /// index c; 0 inside it, for an axis searched whole, and beyond a non-periodic edge cell.
+  KOKKOS_INLINE_FUNCTION double axisGap(int k, int c, double t, bool whole) const {
+    if (whole) return 0.0;
+    double g = 0.0;
+    if (t < double(c) && (periodic[k] || c > 0)) g = double(c) - t;
+    else if (t > double(c + 1) && (periodic[k] || c + 1 < ncell[k])) g = t - double(c + 1);
+    return g / inv_h[k];
+  }
   KOKKOS_INLINE_FUNCTION bool wrapOrSkip(int k, int& c) const {
     if (c >= 0 && c < ncell[k]) return true;
     if (!periodic[k]) return false;

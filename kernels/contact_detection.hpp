@@ -1,5 +1,9 @@
 // Contact detection: a half list of every pair with
-//     |x_j - x_i|_minimum-image < r_i + r_j + skin      (lengths in m)
+//     |x_j - x_i|_minimum-image < r_i + r_j + beyond(s_i, s_j)      (lengths in m)
+// where beyond = skin + the interaction range of the species pair (ContactDetector::setPairRanges;
+// a single `skin` for every pair without a table). A bidisperse wet bed lists each pair of small
+// beads to its own bridge's rupture distance, not to that of the large ones (the shear cell 7.6c:
+// 31 % fewer slots).
 // listed once, in the row of the partner with the smaller global id (gid(i) < gid(j)), in CSR
 // rows with partners by increasing gid, plus `first` per slot and the transposed index (for
 // each j, the slots where it is `second`, by increasing gid of their `first`). Orientation and
@@ -83,9 +87,31 @@ struct PairCutoff {
   MinImage img;
   double skin = 0;
   KOKKOS_INLINE_FUNCTION bool operator()(const double xa[3], double ra, const double xb[3], double rb) const {
+    return within(xa, ra, xb, rb, skin);
+  }
+  /// The same with the gap allowance of this pair (`beyond`: PairReach).
+  KOKKOS_INLINE_FUNCTION bool within(const double xa[3], double ra, const double xb[3], double rb,
+                                     double beyond) const {
     const double d0 = img(0, xb[0] - xa[0]), d1 = img(1, xb[1] - xa[1]), d2 = img(2, xb[2] - xa[2]);
-    const double c = ra + rb + skin;
+    const double c = ra + rb + beyond;
     return d0 * d0 + d1 * d1 + d2 * d2 < c * c;
+  }
+};
+
+/// The gap up to which a pair is listed, per species pair: skin + the pair's interaction range
+/// (row-major ns x ns). ns = 0: `skin` for every pair. Symmetric by construction.
+template <class Mem>
+struct PairReach {
+  Kokkos::View<double*, Mem> beyond;  ///< [ns x ns]
+  Kokkos::View<double*, Mem> widest;  ///< [ns]: the largest beyond(a, .) of each species a
+  int ns = 0;
+  double skin = 0;  ///< the allowance of every pair when ns = 0
+  double rmax = 0;  ///< the largest radius: a search from particle i reaches r_i + rmax + widest
+  KOKKOS_INLINE_FUNCTION double operator()(int a, int b) const { return ns > 0 ? beyond(a * ns + b) : skin; }
+  /// The centre distance within which particle i (radius r, species a) can have a listed partner,
+  /// with a margin for the rounding of the cell coordinates.
+  KOKKOS_INLINE_FUNCTION double search(double r, int a) const {
+    return (r + rmax + (ns > 0 ? widest(a) : skin)) * (1.0 + 1e-9);
   }
 };
 
@@ -144,7 +170,9 @@ template <class Exec>
 void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3], typename Exec::memory_space>& x,
                     const Kokkos::View<real*, typename Exec::memory_space>& radius,
                     const Kokkos::View<gid_t*, typename Exec::memory_space>& gid, index_t n, const Domain& dom,
-                    double skin, ContactBuffers<typename Exec::memory_space>& buf, index_t owned = -1) {
+                    const PairReach<typename Exec::memory_space>& reach,
+                    const Kokkos::View<int*, typename Exec::memory_space>& species,
+                    ContactBuffers<typename Exec::memory_space>& buf, index_t owned = -1) {
   // owned >= 0: particles [owned, n) are another rank's ghosts, whose pairs among themselves that
   // rank lists; here only pairs with a particle below `owned`.
   const index_t own = owned < 0 ? n : owned;
@@ -155,9 +183,12 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
   detail::ensureExtent(L.offsets, n + 1, "dem::ContactList::offsets");
   detail::ensureExtent(L.tr_offsets, n + 1, "dem::ContactList::tr_offsets");
   const auto cl = cells;  // device copy of the grid
-  const auto cp = cells.cell_particles, co = cells.cell_offsets, cof = cells.cell_of;
+  const auto cp = cells.cell_particles;
   const auto off = L.offsets, troff = L.tr_offsets;
-  const PairCutoff cut{MinImage(dom), skin};
+  const PairCutoff cut{MinImage(dom), reach.skin};
+  const auto rch = reach;
+  const auto spc = species;
+  const bool by_species = reach.ns > 0;
   // One sweep: each row's partners go to a fixed-capacity scratch row as they are found (and are
   // counted beyond it); the fill then copies and sorts, re-sweeping only rows that overflowed.
   const index_t cap = buf.row_capacity;
@@ -168,15 +199,16 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                           KOKKOS_LAMBDA(const index_t i, index_t& mx) {
                             const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
                             const gid_t gi = gid(i);
+                            const int si = by_species ? spc(i) : 0;
                             const size_t row = size_t(i) * size_t(cap);
                             index_t up = 0;
-                            cl.forEachNeighborRange(cof(i), [&](const index_t q0, const index_t q1) {
+                            cl.forEachCellWithin(xi, rch.search(ri, si), [&](const index_t q0, const index_t q1) {
                               for (index_t q = q0; q < q1; ++q) {
                                 const index_t j = cp(q);
                                 if (gid(j) <= gi) continue;  // each pair is tested once, by its lower gid
                                 if (i >= own && j >= own) continue;
                                 const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
-                                if (cut(xi, ri, xj, radius(j))) {
+                                if (cut.within(xi, ri, xj, radius(j), by_species ? rch(si, spc(j)) : rch.skin)) {
                                   if (up < cap) scr(row + size_t(up)) = j;
                                   ++up;
                                 }
@@ -201,14 +233,16 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                          } else {  // overflowed its scratch row: sweep again, writing directly
                            const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
                            const gid_t gi = gid(i);
+                           const int si = by_species ? spc(i) : 0;
                            index_t u = u0;
-                           cl.forEachNeighborRange(cof(i), [&](const index_t q0, const index_t q1) {
+                           cl.forEachCellWithin(xi, rch.search(ri, si), [&](const index_t q0, const index_t q1) {
                              for (index_t q = q0; q < q1; ++q) {
                                const index_t j = cp(q);
                                if (gid(j) <= gi) continue;
                                if (i >= own && j >= own) continue;
                                const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
-                               if (cut(xi, ri, xj, radius(j))) second(u++) = j;
+                               if (cut.within(xi, ri, xj, radius(j), by_species ? rch(si, spc(j)) : rch.skin))
+                                 second(u++) = j;
                              }
                            });
                          }
@@ -278,6 +312,14 @@ struct ContactDetector {
   /// Interaction range beyond contact [m] (liquid bridges, van der Waals, JKR necks): pairs are
   /// listed up to r_i + r_j + range + skin, so a live non-contact interaction is never dropped.
   double range = 0;
+  /// Per species pair: skin + that pair's range (setPairRanges); empty: skin + range for every pair.
+  Kokkos::View<double*, memory_space> beyond, widest;
+  int n_species = 0;
+  /// Cells of (2 r_max + skin + range) x cell_fraction: the search visits the cells within each
+  /// particle's reach (CellList::forEachCellWithin), so smaller cells mean fewer candidates, more
+  /// cell ranges. (Measured on the shear cell, the settled bed and the tumbler: docs/performance.md.)
+  double cell_fraction = 0.5;
+  double rmax = 0;        ///< the largest radius at the last buildCells
   CellList<Exec> cells;
   ContactBuffers<memory_space> buf[2];
   int cur = 1;            ///< index of the current buffer
@@ -285,6 +327,29 @@ struct ContactDetector {
   index_t owned = -1;     ///< >= 0: particles from here on are ghosts (pairs of two ghosts not listed)
 
   explicit ContactDetector(double skin_ = 0) : skin(skin_) {}
+
+  /// List each species pair (a, b) up to its own gap skin + range_ab[a * ns + b] (host values, each
+  /// <= range; symmetric) instead of skin + range for all: fewer slots where one pair of species
+  /// reaches much farther than the others. Call after setting skin.
+  void setPairRanges(const std::vector<double>& range_ab, int ns) {
+    if (range_ab.size() != size_t(ns) * size_t(ns)) throw std::logic_error("setPairRanges: need ns x ns ranges");
+    n_species = ns;
+    beyond = Kokkos::View<double*, memory_space>("dem::ContactDetector::beyond", range_ab.size());
+    widest = Kokkos::View<double*, memory_space>("dem::ContactDetector::widest", size_t(ns));
+    auto h = Kokkos::create_mirror_view(beyond);
+    auto w = Kokkos::create_mirror_view(widest);
+    for (int a = 0; a < ns; ++a) {
+      w(a) = skin;
+      for (int b = 0; b < ns; ++b) {
+        const size_t k = size_t(a) * size_t(ns) + size_t(b);
+        h(k) = skin + range_ab[k];
+        w(a) = h(k) > w(a) ? h(k) : w(a);
+      }
+    }
+    Kokkos::deep_copy(beyond, h);
+    Kokkos::deep_copy(widest, w);
+  }
+  PairReach<memory_space> reach() const { return {beyond, widest, n_species, skin + range, rmax}; }
 
   const ContactList<memory_space>& list() const { return buf[cur].list; }
   const Kokkos::View<gid_t*, memory_space>& gid() const { return buf[cur].gid; }
@@ -305,24 +370,25 @@ struct ContactDetector {
 
   /// Bin particles in cells of size >= 2 r_max + skin.
   void buildCells(const Particles<memory_space>& p, const Domain& dom) {
-    double rmax = 0;
+    double r_largest = 0;
     const auto r = p.radius;
     Kokkos::parallel_reduce("dem::ContactDetector::rmax", Kokkos::RangePolicy<Exec>(0, p.n),
                             KOKKOS_LAMBDA(const index_t i, double& m) { if (double(r(i)) > m) m = double(r(i)); },
-                            Kokkos::Max<double>(rmax));
+                            Kokkos::Max<double>(r_largest));
+    rmax = r_largest;
     double cut = 2 * rmax + skin + range;
     if (p.n == 0) {  // nothing to bin (an empty rank of a decomposed run): the coarsest valid grid
       cut = dom.length(0);
       for (int k = 1; k < 3; ++k) cut = cut < dom.length(k) ? cut : dom.length(k);
       cut /= 3.5;
     }
-    cells.build(p.x, p.n, dom, cut > 0 ? cut : 1.0);
+    cells.build(p.x, p.n, dom, cut > 0 ? cut : 1.0, cell_fraction);
   }
   /// Detect contacts from `cells` (which must be binned from p's current x and indices).
   void detect(const Particles<memory_space>& p, const Domain& dom) {
     cur = 1 - cur;
     auto& b = buf[cur];
-    detectContacts<Exec>(cells, p.x, p.radius, p.gid, p.n, dom, skin + range, b, owned);
+    detectContacts<Exec>(cells, p.x, p.radius, p.gid, p.n, dom, reach(), p.species, b, owned);
     detail::ensureExtent(b.gid, p.n, "dem::ContactDetector::gid");
     detail::ensureExtent(b.x_ref, p.n, "dem::ContactDetector::x_ref");
     Kokkos::deep_copy(Exec(), b.gid, p.gid);
@@ -383,10 +449,14 @@ struct ContactDetector {
 
 /// Test oracle: all-pairs O(n^2) search on the host with the same predicate; same layout (each
 /// pair in the row of its lower gid, rows and transposed segments by increasing partner gid).
+/// With `beyond` (ns x ns, row-major) and species: the allowance of each species pair instead of skin.
 template <class Mem>
 ContactList<Mem> bruteForceContactList(const Kokkos::View<double* [3], Mem>& x, const Kokkos::View<real*, Mem>& radius,
                                        const Kokkos::View<gid_t*, Mem>& gid, index_t n, const Domain& dom,
-                                       double skin) {
+                                       double skin, const Kokkos::View<int*, Mem>& species = {},
+                                       const std::vector<double>& beyond = {}, int ns = 0) {
+  auto hs = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), species);
+  const auto allowance = [&](index_t i, index_t j) { return ns > 0 ? beyond[size_t(hs(i) * ns + hs(j))] : skin; };
   auto hx = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), x);
   auto hr = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), radius);
   auto hg = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), gid);
@@ -399,7 +469,7 @@ ContactList<Mem> bruteForceContactList(const Kokkos::View<double* [3], Mem>& x, 
     for (index_t j = 0; j < n; ++j) {
       if (hg(j) <= hg(i)) continue;
       const double xj[3] = {hx(j, 0), hx(j, 1), hx(j, 2)};
-      if (cut(xi, hr(i), xj, hr(j))) row.emplace_back(hg(j), j);
+      if (cut.within(xi, hr(i), xj, hr(j), allowance(i, j))) row.emplace_back(hg(j), j);
     }
     std::sort(row.begin(), row.end());
     for (const auto& [g, j] : row) {

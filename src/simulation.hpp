@@ -5,6 +5,7 @@
 // allocated only when a named effect keeps one. Host code (scene, I/O) stays out.
 #pragma once
 #include <Kokkos_Core.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -146,6 +147,7 @@ class Simulation {
 
     det_.skin = prm_.skin;
     det_.range = interactionRange(init, n_species);
+    if (det_.range > 0) det_.setPairRanges(pairRanges(init, n_species), n_species);
     wall_hist_ = View<History**>("dem::History::walls", Model::has_history ? n : 0,
                                  Model::has_history ? walls_.count() : 0);
     coh_h_.init(coh_.keepsHistory(), n, walls_.count());
@@ -431,18 +433,26 @@ class Simulation {
            "or the time step is too large: lower run.dt_fraction, or raise youngs_modulus.";
   }
 
-  /// Largest interaction range beyond contact over every species pair present (host side; the
-  /// laws' range() is host-callable). A dry model gives 0.
-  double interactionRange(const InitialState& init, int n_species) const {
-    if (!coh_.any() && !HasRange<typename Model::normal_law>::value) return 0.0;
+  /// Interaction range beyond contact of each species pair present, at the species' largest radii
+  /// (row-major ns x ns; 0 for a species with no particle; host side: the laws' range() is
+  /// host-callable). A dry model gives zeros.
+  std::vector<double> pairRanges(const InitialState& init, int n_species) const {
+    std::vector<double> out(size_t(n_species) * size_t(n_species), 0.0);
+    if (!coh_.any() && !HasRange<typename Model::normal_law>::value) return out;
     std::vector<double> rmax(size_t(n_species), 0.0);
     for (size_t i = 0; i < init.radius.size(); ++i)
       rmax[size_t(init.species[i])] = std::max(rmax[size_t(init.species[i])], init.radius[i]);
-    double r = 0;
     for (int a = 0; a < n_species; ++a)
       for (int b = 0; b < n_species; ++b)
-        if (rmax[a] > 0 && rmax[b] > 0) r = std::max(r, range(PairInfo{a, b, real(rmax[a]), real(rmax[b])}));
-    return r;
+        if (rmax[a] > 0 && rmax[b] > 0)  // the larger of the two orders: the list is symmetric
+          out[size_t(a) * n_species + b] = std::max(range(PairInfo{a, b, real(rmax[a]), real(rmax[b])}),
+                                                    range(PairInfo{b, a, real(rmax[b]), real(rmax[a])}));
+    return out;
+  }
+  /// The largest of pairRanges: the halo of a decomposed run and the cell size.
+  double interactionRange(const InitialState& init, int n_species) const {
+    const std::vector<double> r = pairRanges(init, n_species);
+    return r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
   }
 
   /// Wrap periodic coordinates, bin, maybe reorder by cell, detect, and carry history over.

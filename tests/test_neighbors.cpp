@@ -204,6 +204,67 @@ TYPED_TEST(Neighbors, LongRowsBeyondTheScratchCapacityEqualBruteForce) {
   expectSameList(det.list(), ref);
 }
 
+// The search visits, each once, every cell that can hold a particle within its reach: for every
+// point of the packing (outliers beyond non-periodic edges and points on periodic edges included),
+// reaches from a fraction of a cell to more than the box, and cells from a third of the cutoff to
+// the whole cutoff, every particle within the reach (minimum image) is among the visited ones and
+// no particle is visited twice. Independent of the detection: distances by brute force.
+TYPED_TEST(Neighbors, CellSearchCoversTheReachOnceForAnyCellSize) {
+  using Exec = TypeParam;
+  for (const Domain& d : kDomains) {
+    const HostP p = makePacking(d, 31, 700);
+    const MinImage img(d);
+    for (const double fraction : {1.0, 0.5, 0.3}) {
+      CellList<Exec> cl;
+      cl.build(p.x, p.n, d, 5.5, fraction);
+      for (const double reach : {0.7, 2.3, 5.5, 40.0}) {
+        index_t visited_total = 0;
+        for (index_t i = 0; i < p.n; ++i) {
+          const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
+          std::vector<int> seen(size_t(p.n), 0);
+          cl.forEachCellWithin(xi, reach, [&](index_t q0, index_t q1) {
+            for (index_t q = q0; q < q1; ++q) ++seen[size_t(cl.cell_particles(q))];
+          });
+          for (index_t j = 0; j < p.n; ++j) {
+            double d2 = 0;
+            for (int k = 0; k < 3; ++k) d2 += std::pow(img(k, p.x(j, k) - xi[k]), 2);
+            ASSERT_LE(seen[size_t(j)], 1) << "particle " << j << " visited twice from " << i;
+            if (d2 <= reach * reach) {
+              ASSERT_EQ(seen[size_t(j)], 1) << "particle " << j << " within " << reach << " of " << i
+                                            << " not visited (fraction " << fraction << ")";
+            }
+            visited_total += seen[size_t(j)];
+          }
+        }
+        // The search prunes: a small reach in fine cells visits far fewer than all particles.
+        if (reach == 0.7 && fraction < 1.0) { EXPECT_LT(visited_total, p.n * p.n / 20); }
+      }
+    }
+  }
+}
+
+// Each species pair listed to its own allowance (skin + its range): equal to the oracle with the
+// same per-pair allowances, and fewer slots than listing every pair to the widest one.
+TYPED_TEST(Neighbors, PerSpeciesRangesEqualBruteForce) {
+  using Exec = TypeParam;
+  const std::vector<double> range = {0.0, 0.4, 0.05, 0.4, 0.9, 0.1, 0.05, 0.1, 0.0};  // 3 species
+  for (const Domain& d : kDomains) {
+    HostP p = makePacking(d, 41);
+    const double skin = 0.1;
+    ContactDetector<Exec> det(skin);
+    det.range = 0.9;
+    det.setPairRanges(range, 3);
+    det.build(p, d);
+    std::vector<double> beyond(range.size());
+    for (size_t k = 0; k < range.size(); ++k) beyond[k] = skin + range[k];
+    const auto ref = bruteForceContactList<Mem>(p.x, p.radius, p.gid, p.n, d, skin, p.species, beyond, 3);
+    const auto widest = bruteForceContactList<Mem>(p.x, p.radius, p.gid, p.n, d, skin + 0.9);
+    EXPECT_LT(ref.n_slots, widest.n_slots * 3 / 4);
+    expectConsistent(det.list(), p.gid);
+    expectSameList(det.list(), ref);
+  }
+}
+
 TYPED_TEST(Neighbors, DisplacementCriterionReturnsTrueMaxDisplacement) {
   using Exec = TypeParam;
   const Domain d = makeDomain(true, false, true);
@@ -399,6 +460,7 @@ TYPED_TEST(Neighbors, ReorderMakesSlabsAcrossTheLongestAxis) {
   d.periodic[0] = d.periodic[2] = true;
   HostP p = makePacking(d, 17, 1500);
   ContactDetector<Exec> det(0.1);
+  det.cell_fraction = 1.0;  // cells of the cutoff, as the geometry above counts them
   det.buildCells(p, d);
   const auto& c = det.cells;
   ASSERT_EQ(c.ncell[0], 9);
