@@ -23,6 +23,93 @@ namespace detail {
 inline auto noInit(const std::string& label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, label); }
 }  // namespace detail
 
+/// A cell list's grid as plain values (no Views: a kernel copies it into locals, so its search
+/// loop reads no closure members; CellList::grid()). The neighbour search of the contact detection.
+struct CellGrid {
+  int ncell[3] = {1, 1, 1};
+  double lo[3] = {0, 0, 0};
+  double inv_h[3] = {1, 1, 1};
+  double h[3] = {1, 1, 1};  ///< cell size per axis [m]
+  bool periodic[3] = {false, false, false};
+  const index_t* offsets = nullptr;  ///< [n_cells + 1] CellList::cell_offsets
+
+  /// Calls f(q0, q1) for ranges [q0, q1) of the cell list's particles that cover, each cell once, every cell
+  /// that can hold a particle within distance `reach` of the point xi (minimum image): per axis the
+  /// cells of [xi - reach, xi + reach]; rows (y, z) whose cells lie farther than reach are skipped
+  /// and each row's x range is trimmed to the sphere. Conservative: coord() is monotone, edge cells
+  /// of a non-periodic axis extend to infinity, and an axis the span covers whole is not pruned.
+  /// Any cell size works (cells smaller than the cutoff give fewer candidates per particle).
+  template <class F>
+  KOKKOS_INLINE_FUNCTION void forEachCellWithin(const double xi[3], double reach, const F& f) const {
+    int c0[3], c1[3];
+    bool whole[3];
+    double t[3];
+    for (int k = 0; k < 3; ++k) {
+      t[k] = (xi[k] - lo[k]) * inv_h[k];
+      const double nk = double(ncell[k]), rk = reach * inv_h[k];
+      const double a = t[k] - rk, b = t[k] + rk;
+      // At most ncell cells (each once after the wrap), within one box length: else the whole
+      // axis (also for NaN and far outliers).
+      whole[k] = !(b - a < nk - 1.0) || !(a >= -nk && b < 2.0 * nk);
+      c0[k] = whole[k] ? 0 : clampCell(k, int(math::floor(a)));
+      c1[k] = whole[k] ? ncell[k] - 1 : clampCell(k, int(math::floor(b)));
+    }
+    const double r2 = reach * reach;
+    for (int z = c0[2]; z <= c1[2]; ++z) {
+      const double gz = axisGap(2, z, t[2], whole[2]);
+      const double rz = r2 - gz * gz;
+      if (rz < 0.0) continue;
+      const int zw = wrapped(2, z);
+      for (int y = c0[1]; y <= c1[1]; ++y) {
+        const double gy = axisGap(1, y, t[1], whole[1]);
+        const double ry = rz - gy * gy;
+        if (ry < 0.0) continue;
+        const int yw = wrapped(1, y);
+        int x0 = c0[0], x1 = c1[0];
+        if (!whole[0]) {  // trim the row to the sphere's chord at this (y, z)
+          const double rx = math::sqrt(ry) * inv_h[0];
+          const int a = clampCell(0, int(math::floor(t[0] - rx))), b = clampCell(0, int(math::floor(t[0] + rx)));
+          x0 = a > x0 ? a : x0;
+          x1 = b < x1 ? b : x1;
+          if (x0 > x1) continue;
+        }
+        const index_t row = ncell[0] * (yw + ncell[1] * zw);
+        const int nx = ncell[0];
+        // Cells x0..x1 of the row (unwrapped, fewer than nx + 1): one range, or two across the wrap.
+        if (x0 < 0 && x1 >= 0) {
+          f(offsets[row + x0 + nx], offsets[row + nx]);
+          x0 = 0;
+        } else if (x0 < nx && x1 >= nx) {
+          f(offsets[row + x0], offsets[row + nx]);
+          x0 = 0;
+          x1 -= nx;
+        }
+        const int w0 = wrapped(0, x0), w1 = wrapped(0, x1);
+        f(offsets[row + w0], offsets[row + w1 + 1]);
+      }
+    }
+  }
+
+  /// On a non-periodic axis, c clamped into the cells (outliers live in the edge cells).
+  KOKKOS_INLINE_FUNCTION int clampCell(int k, int c) const {
+    if (periodic[k]) return c;
+    return c < 0 ? 0 : (c >= ncell[k] ? ncell[k] - 1 : c);
+  }
+  /// Cell c's index along axis k after the periodic wrap (c within one box length of the box).
+  KOKKOS_INLINE_FUNCTION int wrapped(int k, int c) const {
+    return c < 0 ? c + ncell[k] : (c >= ncell[k] ? c - ncell[k] : c);
+  }
+  /// Distance [m] along axis k from the point at cell coordinate t to the cell at (unwrapped)
+  /// index c; 0 inside it, for an axis searched whole, and beyond a non-periodic edge cell.
+  KOKKOS_INLINE_FUNCTION double axisGap(int k, int c, double t, bool whole) const {
+    if (whole) return 0.0;
+    double g = 0.0;
+    if (t < double(c) && (periodic[k] || c > 0)) g = double(c) - t;
+    else if (t > double(c + 1) && (periodic[k] || c + 1 < ncell[k])) g = t - double(c + 1);
+    return g * h[k];
+  }
+};
+
 template <class Exec>
 struct CellList {
   using execution_space = Exec;
@@ -94,61 +181,18 @@ struct CellList {
     }
   }
 
-  /// Calls f(q0, q1) for ranges [q0, q1) of cell_particles that cover, each cell once, every cell
-  /// that can hold a particle within distance `reach` of the point xi (minimum image): per axis the
-  /// cells of [xi - reach, xi + reach]; rows (y, z) whose cells lie farther than reach are skipped
-  /// and each row's x range is trimmed to the sphere. Conservative: coord() is monotone, edge cells
-  /// of a non-periodic axis extend to infinity, and an axis the span covers whole is not pruned.
-  /// Any cell size works (cells smaller than the cutoff give fewer candidates per particle).
-  template <class F>
-  KOKKOS_INLINE_FUNCTION void forEachCellWithin(const double xi[3], double reach, const F& f) const {
-    int c0[3], c1[3];
-    bool whole[3];
-    double t[3];
+  /// The grid and its cell offsets as plain values, for a kernel's search loop (CellGrid).
+  CellGrid grid() const {
+    CellGrid g;
     for (int k = 0; k < 3; ++k) {
-      t[k] = (xi[k] - lo[k]) * inv_h[k];
-      const double nk = double(ncell[k]), rk = reach * inv_h[k];
-      const double a = t[k] - rk, b = t[k] + rk;
-      // At most ncell cells (each once after the wrap), within one box length: else the whole
-      // axis (also for NaN and far outliers).
-      whole[k] = !(b - a < nk - 1.0) || !(a >= -nk && b < 2.0 * nk);
-      c0[k] = whole[k] ? 0 : clampCell(k, int(math::floor(a)));
-      c1[k] = whole[k] ? ncell[k] - 1 : clampCell(k, int(math::floor(b)));
+      g.ncell[k] = ncell[k];
+      g.lo[k] = lo[k];
+      g.inv_h[k] = inv_h[k];
+      g.h[k] = len[k] / double(ncell[k]);
+      g.periodic[k] = periodic[k];
     }
-    const double r2 = reach * reach;
-    for (int z = c0[2]; z <= c1[2]; ++z) {
-      const double gz = axisGap(2, z, t[2], whole[2]);
-      const double rz = r2 - gz * gz;
-      if (rz < 0.0) continue;
-      const int zw = wrapped(2, z);
-      for (int y = c0[1]; y <= c1[1]; ++y) {
-        const double gy = axisGap(1, y, t[1], whole[1]);
-        const double ry = rz - gy * gy;
-        if (ry < 0.0) continue;
-        const int yw = wrapped(1, y);
-        int x0 = c0[0], x1 = c1[0];
-        if (!whole[0]) {  // trim the row to the sphere's chord at this (y, z)
-          const double rx = math::sqrt(ry) * inv_h[0];
-          const int a = clampCell(0, int(math::floor(t[0] - rx))), b = clampCell(0, int(math::floor(t[0] + rx)));
-          x0 = a > x0 ? a : x0;
-          x1 = b < x1 ? b : x1;
-          if (x0 > x1) continue;
-        }
-        const index_t row = ncell[0] * (yw + ncell[1] * zw);
-        const int nx = ncell[0];
-        // Cells x0..x1 of the row (unwrapped, fewer than nx + 1): one range, or two across the wrap.
-        if (x0 < 0 && x1 >= 0) {
-          f(cell_offsets(row + x0 + nx), cell_offsets(row + nx));
-          x0 = 0;
-        } else if (x0 < nx && x1 >= nx) {
-          f(cell_offsets(row + x0), cell_offsets(row + nx));
-          x0 = 0;
-          x1 -= nx;
-        }
-        const int w0 = wrapped(0, x0), w1 = wrapped(0, x1);
-        f(cell_offsets(row + w0), cell_offsets(row + w1 + 1));
-      }
-    }
+    g.offsets = cell_offsets.data();
+    return g;
   }
 
   /// Bin x(0..n-1) in cells of about min_cell_size x fraction (fraction in (0, 1]: finer cells for
@@ -253,24 +297,6 @@ struct CellList {
   }
 
  private:
-  /// On a non-periodic axis, c clamped into the cells (outliers live in the edge cells).
-  KOKKOS_INLINE_FUNCTION int clampCell(int k, int c) const {
-    if (periodic[k]) return c;
-    return c < 0 ? 0 : (c >= ncell[k] ? ncell[k] - 1 : c);
-  }
-  /// Cell c's index along axis k after the periodic wrap (c within one box length of the box).
-  KOKKOS_INLINE_FUNCTION int wrapped(int k, int c) const {
-    return c < 0 ? c + ncell[k] : (c >= ncell[k] ? c - ncell[k] : c);
-  }
-  /// Distance [m] along axis k from the point at cell coordinate t to the cell at (unwrapped)
-  /// index c; 0 inside it, for an axis searched whole, and beyond a non-periodic edge cell.
-  KOKKOS_INLINE_FUNCTION double axisGap(int k, int c, double t, bool whole) const {
-    if (whole) return 0.0;
-    double g = 0.0;
-    if (t < double(c) && (periodic[k] || c > 0)) g = double(c) - t;
-    else if (t > double(c + 1) && (periodic[k] || c + 1 < ncell[k])) g = t - double(c + 1);
-    return g / inv_h[k];
-  }
   KOKKOS_INLINE_FUNCTION bool wrapOrSkip(int k, int& c) const {
     if (c >= 0 && c < ncell[k]) return true;
     if (!periodic[k]) return false;

@@ -106,13 +106,8 @@ struct PairReach {
   Kokkos::View<double*, Mem> widest;  ///< [ns]: the largest beyond(a, .) of each species a
   int ns = 0;
   double skin = 0;  ///< the allowance of every pair when ns = 0
-  double rmax = 0;  ///< the largest radius: a search from particle i reaches r_i + rmax + widest
+  double rmax = 0;  ///< the largest radius: a search from particle i reaches r_i + rmax + widest(s_i)
   KOKKOS_INLINE_FUNCTION double operator()(int a, int b) const { return ns > 0 ? beyond(a * ns + b) : skin; }
-  /// The centre distance within which particle i (radius r, species a) can have a listed partner,
-  /// with a margin for the rounding of the cell coordinates.
-  KOKKOS_INLINE_FUNCTION double search(double r, int a) const {
-    return (r + rmax + (ns > 0 ? widest(a) : skin)) * (1.0 + 1e-9);
-  }
 };
 
 /// Storage behind one ContactList: capacity buffers plus the state at build time.
@@ -164,6 +159,58 @@ void ContactBuffers<Mem>::sizeSlots(index_t ns) {
   list.tr_slots = Kokkos::subview(tr_cap, sl);
 }
 
+/// The partners particle i lists (gid(j) > gid(i), within the pair's allowance, not two ghosts),
+/// as plain pointers and values: a kernel copies it into a local, so its candidate loop reloads
+/// nothing from the closure after each store (measured: the loop did, ~8 % of its time on one load).
+template <class Mem>
+struct PartnerSearch {
+  CellGrid grid;
+  PairCutoff cut;
+  const index_t* cell_particles = nullptr;
+  const double* x = nullptr;
+  size_t xs0 = 3, xs1 = 1;  ///< x's strides (any layout)
+  const real* radius = nullptr;
+  const gid_t* gid = nullptr;
+  const int* species = nullptr;
+  const double* beyond = nullptr;  ///< [ns x ns] (PairReach; ns = 0: `all` for every pair)
+  const double* widest = nullptr;
+  int ns = 0;
+  double all = 0, rmax = 0;
+  index_t own = 0;
+
+  template <class Exec>
+  PartnerSearch(const CellList<Exec>& cells, const Kokkos::View<double* [3], Mem>& xv,
+                const Kokkos::View<real*, Mem>& r, const Kokkos::View<gid_t*, Mem>& g,
+                const Kokkos::View<int*, Mem>& sp, const Domain& dom, const PairReach<Mem>& reach, index_t owned)
+      : grid(cells.grid()), cut{MinImage(dom), reach.skin}, cell_particles(cells.cell_particles.data()),
+        x(xv.data()), xs0(xv.stride(0)), xs1(xv.stride(1)), radius(r.data()), gid(g.data()),
+        species(reach.ns > 0 ? sp.data() : nullptr), beyond(reach.beyond.data()), widest(reach.widest.data()),
+        ns(reach.ns), all(reach.skin), rmax(reach.rmax), own(owned) {}
+
+  KOKKOS_INLINE_FUNCTION double pos(index_t j, int k) const { return x[size_t(j) * xs0 + size_t(k) * xs1]; }
+
+  /// hit(j) for each partner of i, in the cells' order.
+  template <class Hit>
+  KOKKOS_INLINE_FUNCTION void forEachPartner(index_t i, const Hit& hit) const {
+    const double xi[3] = {pos(i, 0), pos(i, 1), pos(i, 2)}, ri = radius[i];
+    const gid_t gi = gid[i];
+    const int si = ns > 0 ? species[i] : 0;
+    const double* const bi = ns > 0 ? beyond + size_t(si) * size_t(ns) : nullptr;
+    // The farthest partner centre, with a margin for the rounding of the cell coordinates.
+    const double reach = (ri + rmax + (ns > 0 ? widest[si] : all)) * (1.0 + 1e-9);
+    const bool ghost_i = i >= own;
+    grid.forEachCellWithin(xi, reach, [&](const index_t q0, const index_t q1) {
+      for (index_t q = q0; q < q1; ++q) {
+        const index_t j = cell_particles[q];
+        if (gid[j] <= gi) continue;  // each pair is tested once, by its lower gid
+        if (ghost_i && j >= own) continue;
+        const double xj[3] = {pos(j, 0), pos(j, 1), pos(j, 2)};
+        if (cut.within(xi, ri, xj, radius[j], ns > 0 ? bi[species[j]] : all)) hit(j);
+      }
+    });
+  }
+};
+
 /// Build buf.list from a cell list binned from the same x (cell size >= 2 r_max + skin); gid:
 /// the particles' global ids (distinct), which orient and order the list.
 template <class Exec>
@@ -182,37 +229,23 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
   L.n_particles = n;
   detail::ensureExtent(L.offsets, n + 1, "dem::ContactList::offsets");
   detail::ensureExtent(L.tr_offsets, n + 1, "dem::ContactList::tr_offsets");
-  const auto cl = cells;  // device copy of the grid
-  const auto cp = cells.cell_particles;
   const auto off = L.offsets, troff = L.tr_offsets;
-  const PairCutoff cut{MinImage(dom), reach.skin};
-  const auto rch = reach;
-  const auto spc = species;
-  const bool by_species = reach.ns > 0;
+  const PartnerSearch<typename Exec::memory_space> search(cells, x, radius, gid, species, dom, reach, own);
   // One sweep: each row's partners go to a fixed-capacity scratch row as they are found (and are
   // counted beyond it); the fill then copies and sorts, re-sweeping only rows that overflowed.
   const index_t cap = buf.row_capacity;
   detail::ensureExtent(buf.row_scratch, size_t(n) * size_t(cap), "dem::ContactList::row_scratch");
   const auto scr = buf.row_scratch;
+  index_t* const scr_p = scr.data();
   index_t longest = 0;
   Kokkos::parallel_reduce("dem::detectContacts::sweep", Range(0, n).set_chunk_size(chunk),
                           KOKKOS_LAMBDA(const index_t i, index_t& mx) {
-                            const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
-                            const gid_t gi = gid(i);
-                            const int si = by_species ? spc(i) : 0;
-                            const size_t row = size_t(i) * size_t(cap);
+                            const auto srch = search;  // locals: the loop reloads no closure member
+                            index_t* const row = scr_p + size_t(i) * size_t(cap);
                             index_t up = 0;
-                            cl.forEachCellWithin(xi, rch.search(ri, si), [&](const index_t q0, const index_t q1) {
-                              for (index_t q = q0; q < q1; ++q) {
-                                const index_t j = cp(q);
-                                if (gid(j) <= gi) continue;  // each pair is tested once, by its lower gid
-                                if (i >= own && j >= own) continue;
-                                const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
-                                if (cut.within(xi, ri, xj, radius(j), by_species ? rch(si, spc(j)) : rch.skin)) {
-                                  if (up < cap) scr(row + size_t(up)) = j;
-                                  ++up;
-                                }
-                              }
+                            srch.forEachPartner(i, [&](const index_t j) {
+                              if (up < cap) row[up] = j;
+                              ++up;
                             });
                             off(i) = up;
                             if (up > mx) mx = up;
@@ -231,20 +264,9 @@ void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3],
                            const size_t row = size_t(i) * size_t(cap);
                            for (index_t a = u0; a < u1; ++a) second(a) = scr(row + size_t(a - u0));
                          } else {  // overflowed its scratch row: sweep again, writing directly
-                           const double xi[3] = {x(i, 0), x(i, 1), x(i, 2)}, ri = radius(i);
-                           const gid_t gi = gid(i);
-                           const int si = by_species ? spc(i) : 0;
+                           const auto srch = search;
                            index_t u = u0;
-                           cl.forEachCellWithin(xi, rch.search(ri, si), [&](const index_t q0, const index_t q1) {
-                             for (index_t q = q0; q < q1; ++q) {
-                               const index_t j = cp(q);
-                               if (gid(j) <= gi) continue;
-                               if (i >= own && j >= own) continue;
-                               const double xj[3] = {x(j, 0), x(j, 1), x(j, 2)};
-                               if (cut.within(xi, ri, xj, radius(j), by_species ? rch(si, spc(j)) : rch.skin))
-                                 second(u++) = j;
-                             }
-                           });
+                           srch.forEachPartner(i, [&](const index_t j) { second(u++) = j; });
                          }
                          for (index_t a = u0; a < u1; ++a) {  // insertion sort by gid (rows are short)
                            first(a) = i;

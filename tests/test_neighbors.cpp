@@ -222,7 +222,7 @@ TYPED_TEST(Neighbors, CellSearchCoversTheReachOnceForAnyCellSize) {
         for (index_t i = 0; i < p.n; ++i) {
           const double xi[3] = {p.x(i, 0), p.x(i, 1), p.x(i, 2)};
           std::vector<int> seen(size_t(p.n), 0);
-          cl.forEachCellWithin(xi, reach, [&](index_t q0, index_t q1) {
+          cl.grid().forEachCellWithin(xi, reach, [&](index_t q0, index_t q1) {
             for (index_t q = q0; q < q1; ++q) ++seen[size_t(cl.cell_particles(q))];
           });
           for (index_t j = 0; j < p.n; ++j) {
