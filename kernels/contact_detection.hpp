@@ -338,7 +338,7 @@ struct ContactDetector {
   Kokkos::View<double*, memory_space> beyond, widest;
   int n_species = 0;
   /// Cells of (2 r_max + skin + range) x cell_fraction: the search visits the cells within each
-  /// particle's reach (CellList::forEachCellWithin), so smaller cells mean fewer candidates, more
+  /// particle's reach (CellGrid::forEachCellWithin), so smaller cells mean fewer candidates, more
   /// cell ranges. (Measured on the shear cell, the settled bed and the tumbler: docs/performance.md.)
   double cell_fraction = 0.5;
   double rmax = 0;        ///< the largest radius at the last buildCells
@@ -390,8 +390,9 @@ struct ContactDetector {
     Exec().fence();
   }
 
-  /// Bin particles in cells of size >= 2 r_max + skin.
-  void buildCells(const Particles<memory_space>& p, const Domain& dom) {
+  /// Bin particles in cells of (2 r_max + skin + range) x fraction (default: cell_fraction; the
+  /// reorder bins in whole cutoffs, fraction 1: src/simulation.hpp rebuild()).
+  void buildCells(const Particles<memory_space>& p, const Domain& dom, double fraction = 0) {
     double r_largest = 0;
     const auto r = p.radius;
     Kokkos::parallel_reduce("dem::ContactDetector::rmax", Kokkos::RangePolicy<Exec>(0, p.n),
@@ -404,7 +405,7 @@ struct ContactDetector {
       for (int k = 1; k < 3; ++k) cut = cut < dom.length(k) ? cut : dom.length(k);
       cut /= 3.5;
     }
-    cells.build(p.x, p.n, dom, cut > 0 ? cut : 1.0, cell_fraction);
+    cells.build(p.x, p.n, dom, cut > 0 ? cut : 1.0, fraction > 0 ? fraction : cell_fraction);
   }
   /// Detect contacts from `cells` (which must be binned from p's current x and indices).
   void detect(const Particles<memory_space>& p, const Domain& dom) {
