@@ -4,6 +4,9 @@
     bench/ab_run.py --base OLD/dem --new build/openmp/dem --scene scenes/tumbler.toml \\
         --set tumbler.revolutions=0.06 --pairs 5 --backend openmp --threads 2
 
+A checkpoint as --scene is resumed (e.g. the shear cell carried in docs/science/shear/state:
+--scene docs/science/shear/state/7.6c/resume_5/checkpoint.h5 --set run.duration=20.97).
+
 Runs base, new, base, new, ... (`--pairs` of each, alternated so that a drift of the shared
 machine's speed hits both alike), each with `dem run --quiet`, and reads the stepping rate from each
 run's summary.json (timing.ns_per_particle_step: wall time of the steps only, output excluded).
@@ -25,7 +28,9 @@ import tempfile
 
 
 def run_once(binary, args, out):
-    cmd = [binary, "run", args.scene, "--backend", args.backend, "--threads", str(args.threads), "--quiet",
+    # A checkpoint (.h5) is resumed: a segment of a long run (only the run's length may be --set).
+    scene = ["--resume", args.scene] if args.scene.endswith(".h5") else [args.scene]
+    cmd = [binary, "run", *scene, "--backend", args.backend, "--threads", str(args.threads), "--quiet",
            "--out", out, "--force"]
     for s in args.set:
         cmd += ["--set", s]
@@ -44,7 +49,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--base", required=True, help="the reference dem binary")
     ap.add_argument("--new", required=True, help="the changed dem binary")
-    ap.add_argument("--scene", required=True)
+    ap.add_argument("--scene", required=True, help="a scene .toml, or a checkpoint .h5 to resume")
     ap.add_argument("--set", action="append", default=[], help="scene override KEY=VALUE (repeatable)")
     ap.add_argument("--pairs", type=int, default=5)
     ap.add_argument("--backend", default="openmp", choices=["openmp", "serial"])

@@ -13,8 +13,10 @@
 // later a decomposition into processes: tests/test_storage_order.cpp). Until 2026-12-18 the
 // list was oriented and sorted by current index, which made the sums follow the storage order.
 //
-// One sweep over the 27 neighbour cells (as 9 contiguous row ranges in the interior); each pair's
-// distance is tested once, by its lower-gid end:
+// One sweep over the cells within each particle's reach (r_i + r_max + its widest allowance:
+// CellGrid::forEachCellWithin, rows of contiguous cells in cells of half the largest cutoff; until
+// 2026-12-25 the 27 cells of the largest cutoff); each pair's distance is tested once, by its
+// lower-gid end:
 //   sweep: each particle i writes its partners (gid(j) > gid(i)) into a fixed-capacity scratch
 //          row and counts them (rows longer than the capacity are swept again in the fill; the
 //          capacity follows the longest row seen, up to 64);
@@ -107,7 +109,6 @@ struct PairReach {
   int ns = 0;
   double skin = 0;  ///< the allowance of every pair when ns = 0
   double rmax = 0;  ///< the largest radius: a search from particle i reaches r_i + rmax + widest(s_i)
-  KOKKOS_INLINE_FUNCTION double operator()(int a, int b) const { return ns > 0 ? beyond(a * ns + b) : skin; }
 };
 
 /// Storage behind one ContactList: capacity buffers plus the state at build time.
@@ -211,7 +212,7 @@ struct PartnerSearch {
   }
 };
 
-/// Build buf.list from a cell list binned from the same x (cell size >= 2 r_max + skin); gid:
+/// Build buf.list from a cell list binned from the same x (any cell size); gid:
 /// the particles' global ids (distinct), which orient and order the list.
 template <class Exec>
 void detectContacts(const CellList<Exec>& cells, const Kokkos::View<double* [3], typename Exec::memory_space>& x,
