@@ -212,7 +212,13 @@ TYPED_TEST(Neighbors, LongRowsBeyondTheScratchCapacityEqualBruteForce) {
 TYPED_TEST(Neighbors, CellSearchCoversTheReachOnceForAnyCellSize) {
   using Exec = TypeParam;
   for (const Domain& d : kDomains) {
-    const HostP p = makePacking(d, 31, 700);
+    HostP p = makePacking(d, 31, 700);
+    // Clusters of outliers beyond both edges of each non-periodic axis (the cell list clamps them
+    // into the edge cells, which the search must treat as reaching to infinity).
+    for (index_t i = 60; i < 120; ++i) {
+      const int k = int(i % 3);
+      if (!d.periodic[k]) p.x(i, k) = i < 90 ? d.lo[k] - 0.6 - 0.01 * double(i - 60) : d.hi[k] + 0.6 + 0.01 * double(i - 90);
+    }
     const MinImage img(d);
     for (const double fraction : {1.0, 0.5, 0.3}) {
       CellList<Exec> cl;
