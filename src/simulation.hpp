@@ -458,12 +458,12 @@ class Simulation {
   /// Wrap periodic coordinates, bin, maybe reorder by cell, detect, and carry history over.
   void rebuild(bool force_reorder) {
     wrapPositions();
+    clock_.lap(exec_, Phase::Detection);
     const bool reorder = force_reorder || (prm_.reorder_every > 0 && rebuilds_ % prm_.reorder_every == 0);
     if (reorder) {
       // The storage order from cells of the whole cutoff: blocks of particles that touch. (From
       // the search's half-size cells the settled bed's pair pass and gather ran 1.3x slower.)
       det_.buildCells(p_, dom_, 1.0);
-      clock_.lap(exec_, Phase::Detection);
       reo_.reorder(det_.cells, p_);
       remapWallHistory<Exec>(wall_hist_, reo_.perm, p_.n, wall_scratch_);
       coh_h_.reordered(reo_.perm, p_.n);
