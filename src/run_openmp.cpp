@@ -3,6 +3,10 @@
 #include "run_impl.hpp"
 
 namespace dem {
+#if defined(KOKKOS_ENABLE_OPENMP)
+DEM_INSTANTIATE_SIMULATIONS(Kokkos::OpenMP)
+#endif
+
 void runOpenMP(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
 #if defined(KOKKOS_ENABLE_OPENMP)
   withModel(scene.normal, scene.tangential, [&](auto m) { runWith<Kokkos::OpenMP, decltype(m)>(scene, su, opt); });

@@ -3,8 +3,12 @@
 #include "run_impl.hpp"
 
 namespace dem {
+#if defined(DEM_CORE_HAS_SERIAL)
+DEM_INSTANTIATE_SIMULATIONS(Kokkos::Serial)
+#endif
+
 void runSerial(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
-#if defined(DEM_NO_SERIAL_DISPATCH) && defined(KOKKOS_ENABLE_OPENMP)
+#if !defined(DEM_CORE_HAS_SERIAL)
   // -DDEM_SERIAL_DISPATCH=OFF (the asan and float presets): the drivers are compiled for OpenMP only.
   (void)scene; (void)su; (void)opt;
   throw std::runtime_error("this build leaves out the Serial drivers (DEM_SERIAL_DISPATCH=OFF); use --backend openmp");
