@@ -2,7 +2,8 @@
 // switch on a model id. The compiled models are generated from the registry
 // (include/dem/laws/registry.hpp): Model<N, T> for every normal law N and every tangential law T
 // that admits it. The cohesive effects are not part of the type (include/dem/cohesion_set.hpp),
-// so the instantiations grow with normal x tangential laws, not with the subsets of effects.
+// so the instantiations grow with normal x tangential laws, not with the subsets of effects; and only
+// the Simulation is instantiated per model: the scene drivers are per backend (src/simulation_api.hpp).
 #pragma once
 #include <cstring>
 #include <string>

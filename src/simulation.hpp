@@ -1,8 +1,10 @@
 // One simulation: particle state, neighbour machinery, contact history, walls, and the step.
 // Templated on the Kokkos execution space and the (normal, tangential) contact model;
-// instantiated once per (backend, model) of src/dispatch.hpp. The cohesive effects a scene names
-// are a runtime CohesionSet (include/dem/cohesion_set.hpp) with their own per-contact history,
-// allocated only when a named effect keeps one. Host code (scene, I/O) stays out.
+// instantiated once per (backend, model) of src/dispatch.hpp, in dem_core
+// (src/simulation_instances.hpp); the drivers see it as a SimulationApi (src/simulation_api.hpp).
+// The cohesive effects a scene names are a runtime CohesionSet (include/dem/cohesion_set.hpp) with
+// their own per-contact history, allocated only when a named effect keeps one. Host code (scene,
+// I/O) stays out.
 #pragma once
 #include <Kokkos_Core.hpp>
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include "checkpoint.hpp"
+#include "simulation_api.hpp"
 #include "dem/bodies.hpp"
 #include "dem/cohesion_set.hpp"
 #include "dem/rolling_set.hpp"
@@ -73,12 +76,6 @@ struct SimulationParams {
   BodyParams bodies{};                ///< rigid bodies (shear cell); none by default
 };
 
-/// The particles' load on one wall, summed over every particle (Simulation::wallLoads()).
-struct WallLoad {
-  double force[3] = {0, 0, 0};  ///< force of the particles on the wall [N]
-  double torque_z = 0;          ///< their torque on the wall about the drum axis [N m] (0 for a plane)
-};
-
 /// Copy a host InitialState into freshly allocated Particles (mass and inertia of solid spheres,
 /// gids 0..n-1). Shared by the Simulation and the benchmarks.
 template <class Mem>
@@ -115,7 +112,7 @@ void fillParticles(Particles<Mem>& p, const InitialState& init) {
 /// ModelT is Model<Normal, Tangential> with the cohesion given as a CohesionSet, or (tests, a
 /// compile-time composition) Model<Normal, Tangential, Effects...>, whose effects become the set.
 template <class Exec, class ModelT>
-class Simulation {
+class Simulation final : public SimulationApi<Exec> {
  public:
   using exec_space = Exec;
   using mem = typename Exec::memory_space;
@@ -130,31 +127,31 @@ class Simulation {
              const RollingSet& rolling = RollingSet{});
 
   /// Advance one velocity-Verlet step.
-  void step();
+  void step() override;
 
   /// Seconds per phase of this process's steps (src/phase_clock.hpp).
-  const PhaseClock& phases() const { return clock_; }
+  const PhaseClock& phases() const override { return clock_; }
 
   /// Record the wall loads in the force pass of the following steps (until called with false);
   /// a step without it pays one uniform branch per wall contact.
-  void recordWallLoads(bool on) {
+  void recordWallLoads(bool on) override {
     record_walls_ = on;
     if (on) allocateWallLoads();
   }
 
   /// The bodies after the last force pass (forces of that pass, velocities of the last kick).
-  const BodyState& bodyState() const { return lid_.state(); }
+  const BodyState& bodyState() const override { return lid_.state(); }
   /// Change the lid's full load W [N] or its damping rate gamma [1/s] from the next step on.
-  void setLidLoad(double load_newton) { lid_.setLoad(load_newton); }
-  void setLidDamping(double gamma) { lid_.setDamping(gamma); }
+  void setLidLoad(double load_newton) override { lid_.setLoad(load_newton); }
+  void setLidDamping(double gamma) override { lid_.setDamping(gamma); }
   /// True when the last completed step recorded the wall loads.
-  bool wallLoadsRecorded() const {
+  bool wallLoadsRecorded() const override {
     return loads_step_ == step_ && step_ >= 0 && (dd_ || wall_load_.extent(0) > 0);  // decomposed: a rank may be empty
   }
   /// The loads of the last recorded step, one per wall (planes first, then the drum), each summed
   /// on the host over the particles in ascending particle id: bitwise the same for every backend
   /// and thread count. Throws std::logic_error when the last step did not record them.
-  std::vector<WallLoad> wallLoads() const;
+  std::vector<WallLoad> wallLoads() const override;
 
   /// Throws GuardError when the state is non-finite, a particle has escaped, or (every
   /// guard_every steps) a contact is deeper than max_overlap_fraction of the smaller radius.
@@ -164,65 +161,63 @@ class Simulation {
   /// any rank's guard fires.
   void checkGuards(bool fused, index_t fused_bad) const;
 
-  void run(long steps) { for (long s = 0; s < steps; ++s) step(); }
-
   // --- checkpoints: everything that decides the future of the run, bit for bit ---
   // (src/simulation_checkpoint.hpp)
-  void save(Checkpoint& c) const;
+  void save(Checkpoint& c) const override;
   /// Continue from a checkpoint of the same scene and model (throws std::runtime_error if not).
-  void restore(const Checkpoint& c);
+  void restore(const Checkpoint& c) override;
 
   // --- state access (host side reads through mirrors made by the caller) ---
-  const Particles<mem>& particles() const { return p_; }
-  Particles<mem>& particles() { return p_; }
-  const ContactList<mem>& contacts() const { return cl_; }
+  const Particles<mem>& particles() const override { return p_; }
+  Particles<mem>& particles() override { return p_; }
+  const ContactList<mem>& contacts() const override { return cl_; }
   /// The pair forces of the last force pass, one row per listed slot (force on `first`).
-  const SlotForces<mem>& slotForces() const { return slot_forces_; }
+  const SlotForces<mem>& slotForces() const override { return slot_forces_; }
   const HistoryStore<History, mem>& history() const { return hist_; }
   const View<History**>& wallHistory() const { return wall_hist_; }
-  WallSet& walls() { return walls_; }
-  const Domain& domain() const { return dom_; }
-  double time() const { return time_; }
-  long stepCount() const { return step_; }
-  double dt() const { return prm_.dt; }
-  long rebuilds() const { return rebuilds_; }
+  WallSet& walls() override { return walls_; }
+  const Domain& domain() const override { return dom_; }
+  double time() const override { return time_; }
+  long stepCount() const override { return step_; }
+  double dt() const override { return prm_.dt; }
+  long rebuilds() const override { return rebuilds_; }
   /// The cohesive effects this run evaluates (mask 0: none).
-  const CohesionSet& cohesion() const { return coh_; }
+  const CohesionSet& cohesion() const override { return coh_; }
   /// The rolling resistance this run evaluates (kind None: none).
-  const RollingSet& rolling() const { return roll_; }
+  const RollingSet& rolling() const override { return roll_; }
   /// Conserved liquid: the films (off: empty) and where the liquid is (film, bridges).
-  const LiquidFilms<Exec>& liquid() const { return liquid_; }
-  LiquidTotals liquidTotals() const;
+  const LiquidFilms<Exec>& liquid() const override { return liquid_; }
+  LiquidTotals liquidTotals() const override;
   /// "thornton+mindlin+capillary+lubrication": the laws, the named effects in registry order, then
   /// the rolling law ("+rolling=epsd") when there is one, and "+liquid=conserved" with conserved
   /// liquid (so a checkpoint never resumes under the other liquid model).
-  std::string modelName() const;
+  std::string modelName() const override;
   /// Largest surface gap at which the model or a named effect acts for this pair (0: contact only).
-  double range(const PairInfo& pair) const;
+  double range(const PairInfo& pair) const override;
 
   /// Number of listed pairs in actual contact (overlap > 0). Decomposed: over every rank, each
   /// pair once (collective).
-  index_t contactCount() const;
+  index_t contactCount() const override;
   /// Number of listed pairs the model acts on (non-zero pair force in the last force pass): also
   /// adhesive necks and liquid bridges at a gap, not a plastic contact unloaded to zero force.
-  index_t interactingCount() const;
+  index_t interactingCount() const override;
   /// Number of listed pairs (over every rank when decomposed; collective then).
-  index_t listedPairs() const { return total(ownSlots()); }
+  index_t listedPairs() const override { return total(ownSlots()); }
 
   // --- several ranks (src/simulation_parallel.hpp; src/parallel/decomposition.hpp) ---
   /// Split the run over the ranks of `comm`. Every rank must hold the same whole state: just
   /// constructed, or restored from one checkpoint. Throws std::runtime_error for what a decomposed
   /// run cannot do (rigid bodies, conserved liquid). Collective.
-  void decompose(const Comm& comm, const DecompositionOptions& opt);
-  bool decomposed() const { return bool(dd_); }
-  const Decomposition* decomposition() const { return dd_.get(); }
+  void decompose(const Comm& comm, const DecompositionOptions& opt) override;
+  bool decomposed() const override { return bool(dd_); }
+  const Decomposition* decomposition() const override { return dd_.get(); }
   /// Bitwise OR of `flags` over the ranks (the flags themselves on one process).
-  std::uint32_t agree(std::uint32_t flags) const { return dd_ ? dd_->comm().anyOf(flags) : flags; }
+  std::uint32_t agree(std::uint32_t flags) const override { return dd_ ? dd_->comm().anyOf(flags) : flags; }
   /// The whole run's checkpoint on every rank: save() on one process (collective when decomposed).
-  void saveWhole(Checkpoint& c) const;
+  void saveWhole(Checkpoint& c) const override;
   /// Every particle of the run (this rank's own storage when not decomposed), for outputs; with
   /// conserved liquid `film` gets the films. Collective when decomposed.
-  void wholeParticles(Particles<mem>& out, View<real*>& film) const;
+  void wholeParticles(Particles<mem>& out, View<real*>& film) const override;
 
  private:
   // --- several ranks (src/simulation_parallel.hpp) ---

@@ -35,7 +35,7 @@ namespace detail {
 template <class Void, class... M>
 using DropFirst = std::tuple<M...>;
 static_assert(std::is_same<CompiledModels, DropFirst<void DEM_FOR_EACH_COMPILED_MODEL(DEM_MODEL_TYPE, _)>>::value,
-              "src/simulation_instances.hpp: the list of compiled models differs from the registry's (src/dispatch.hpp)");
+              "src/simulation_instances.hpp: its list of compiled models differs from src/dispatch.hpp's");
 #undef DEM_MODEL_TYPE
 }  // namespace detail
 

@@ -1,5 +1,6 @@
 // The box driver (kind = "box"): particles from a LAMMPS data file in a periodic or walled box,
-// templated on (backend, model). Host only; instantiated through src/run_impl.hpp.
+// templated on the backend (the model is behind SimulationApi, src/simulation_api.hpp). Host only;
+// instantiated through src/run_impl.hpp.
 #pragma once
 #include <cstdio>
 #include <string>
@@ -10,11 +11,11 @@ namespace dem {
 
 /// kind = "box": particles from a LAMMPS data file, box.steps steps, series of kinetic energy
 /// and contacts, snapshots every run.snapshot_interval, checkpoints like the tumbler.
-template <class Exec, class Model>
-void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
-  using Sim = Simulation<Exec, Model>;
-  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene), buildCohesion(scene),
-          buildRolling(scene));
+template <class Exec>
+void runBox(const Scene& scene, const SceneSetup& su, const RunOptions& opt, const SimulationFactory<Exec>& make) {
+  using Sim = SimulationApi<Exec>;
+  const std::unique_ptr<SimulationApi<Exec>> owned = make(scene, su, int(scene.species.size()));
+  SimulationApi<Exec>& sim = *owned;
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Sim> hs(sim.particles());
   CsvWriter series(opt.out_dir + "/series.csv", {"time", "kinetic_energy", "contacts"});

@@ -110,13 +110,12 @@ class ImpactRecord {
   double max_overlap_ = 0, min_overlap_ = 0, max_force_ = 0, min_force_ = 0;
 };
 
-template <class Exec, class Model>
-void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
-  Simulation<Exec, Model> sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params,
-                              buildModel<Model>(scene), buildCohesion(scene),
-          buildRolling(scene));
+template <class Exec>
+void runImpact(const Scene& scene, const SceneSetup& su, const RunOptions& opt, const SimulationFactory<Exec>& make) {
+  const std::unique_ptr<SimulationApi<Exec>> owned = make(scene, su, int(scene.species.size()));
+  SimulationApi<Exec>& sim = *owned;
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
-  HostState<Simulation<Exec, Model>> hs(sim.particles());
+  HostState<SimulationApi<Exec>> hs(sim.particles());
   hs.pull(sim.particles(), sim.liquid().film());
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
 

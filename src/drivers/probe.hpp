@@ -36,8 +36,8 @@
 
 namespace dem {
 
-template <class Exec, class Model>
-void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
+template <class Exec>
+void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt, const SimulationFactory<Exec>& make) {
   const ProbeSpec& ps = scene.probe;
   const bool plane = ps.partner == "plane";
   const int ns = int(scene.species.size());
@@ -45,16 +45,15 @@ void runProbe(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
   const double rb = plane ? 0.0 : scene.species[size_t(ps.partner_species)].radius;
   const PairInfo pair = plane ? PairInfo{ps.species, ns, real(ra), real(0)}
                               : PairInfo{ps.species, ps.partner_species, real(ra), real(rb)};
-  Simulation<Exec, Model> sim(su.init, su.domain, su.walls, su.materials, ns, su.params, buildModel<Model>(scene),
-                              buildCohesion(scene),
-          buildRolling(scene));
+  const std::unique_ptr<SimulationApi<Exec>> owned = make(scene, su, ns);
+  SimulationApi<Exec>& sim = *owned;
   const std::string model_name = sim.modelName();
   const double range = sim.range(pair);  // the laws' own bound: what the contact detection uses too
   const double dt = su.params.dt;
   checkProbeSpeeds(scene, dt, range);  // before any output: a refused path writes nothing
 
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
-  HostState<Simulation<Exec, Model>> hs(sim.particles());
+  HostState<SimulationApi<Exec>> hs(sim.particles());
   hs.pull(sim.particles(), sim.liquid().film());
   writer.write(hs.snapshot(sim.time(), sim.stepCount()));
 

@@ -1,6 +1,7 @@
-// The annular shear cell driver (kind = "shear_cell"), templated on (backend, model): the bed
-// between a fixed rough floor and a rough lid that floats under its load and moves streamwise
-// (src/scene/shear_cell_setup.hpp builds it; Simulation integrates the lid, BodyParams).
+// The annular shear cell driver (kind = "shear_cell"), templated on the backend (the model is
+// behind SimulationApi, src/simulation_api.hpp): the bed between a fixed rough floor and a rough
+// lid that floats under its load and moves streamwise (src/scene/shear_cell_setup.hpp builds it;
+// Simulation integrates the lid, BodyParams).
 // Host only; instantiated through src/run_impl.hpp.
 //
 // Stresses (series.csv, summary.json), each the mean over the steps since the previous row
@@ -49,13 +50,14 @@ struct BodyLoadMean {
   }
 };
 
-template <class Exec, class Model>
-void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
-  using Sim = Simulation<Exec, Model>;
+template <class Exec>
+void runShearCell(const Scene& scene, const SceneSetup& su, const RunOptions& opt, const SimulationFactory<Exec>& make) {
+  using Sim = SimulationApi<Exec>;
   const Scene es = withMoldSpecies(scene);  // bed species + floor and lid beads
   const ShearLayout& lay = su.shear;
   const ShearCellSpec& sc = scene.shear;
-  Sim sim(su.init, su.domain, su.walls, su.materials, int(es.species.size()), su.params, buildModel<Model>(es), buildCohesion(es), buildRolling(es));
+  const std::unique_ptr<SimulationApi<Exec>> owned = make(es, su, int(es.species.size()));
+  SimulationApi<Exec>& sim = *owned;
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Sim> hs(sim.particles());
   const double nan = std::numeric_limits<double>::quiet_NaN();

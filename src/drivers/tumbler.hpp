@@ -1,6 +1,7 @@
-// The rotating-drum driver (kind = "tumbler"), templated on (backend, model): insertion or a data
-// file, the stepping loop, in-loop analysis (IS, Lacey, angle of repose, radial profile), snapshots,
-// the end-of-run pictures and summary.json. Host only; instantiated through src/run_impl.hpp.
+// The rotating-drum driver (kind = "tumbler"), templated on the backend (the model is behind
+// SimulationApi, src/simulation_api.hpp): insertion or a data file, the stepping loop, in-loop
+// analysis (IS, Lacey, angle of repose, radial profile), snapshots, the end-of-run pictures and
+// summary.json. Host only; instantiated through src/run_impl.hpp.
 //
 // Observables beside IS, at every series row (series.csv) and in summary.json:
 // - drum_torque_Nm: the torque about +z (the drum axis) that the drive must apply to keep the drum
@@ -31,11 +32,11 @@
 
 namespace dem {
 
-template <class Exec, class Model>
-void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt) {
-  using Sim = Simulation<Exec, Model>;
-  Sim sim(su.init, su.domain, su.walls, su.materials, int(scene.species.size()), su.params, buildModel<Model>(scene), buildCohesion(scene),
-          buildRolling(scene));
+template <class Exec>
+void runTumbler(const Scene& scene, const SceneSetup& su, const RunOptions& opt, const SimulationFactory<Exec>& make) {
+  using Sim = SimulationApi<Exec>;
+  const std::unique_ptr<SimulationApi<Exec>> owned = make(scene, su, int(scene.species.size()));
+  SimulationApi<Exec>& sim = *owned;
   SnapshotWriter writer(opt.out_dir, scene.text, opt.force);
   HostState<Sim> hs(sim.particles());
   const double R = su.drum_radius;
