@@ -119,4 +119,112 @@ KOKKOS_FORCEINLINE_FUNCTION void pairSlotEffects(const P& pt, const Domain& dom,
   store3(otj, s, load3(otj, s) + aj * nxG);
 }
 
+#if !defined(DEM_DRY_ONLY)
+/// Whether the chunks of a pair pass may take capillaryChunkFast(): the capillary bridge is the one
+/// named effect, with the fixed volume, and no rolling resistance (a uniform test per launch).
+template <class Mem>
+inline bool capillaryAlone(const EffectPasses<Mem>& fx) {
+  return fx.cohesion.mask == CohesionSet::bit<CapillaryBridge>() && !fx.cohesion.conservesLiquid() &&
+         !fx.rolling.any() && fx.cohesion.capillary().n_nodes >= 2;
+}
+
+/// What capillaryChunkFast() keeps of a slot between its loops.
+struct CapillarySlot {
+  CapillaryBridge::FastBridge fb;
+  real failed;  ///< the branch-free periodic image gave up (FastStatus)
+  Vec3 n;
+  real ai, aj;
+};
+
+/// The first half of slot s (capillaryChunkFast): the pair's state, the law's fastBegin() and the
+/// slot's new history (the old one where the image gave up: the slot goes through pairSlotEffects()).
+template <class P, class HS>
+KOKKOS_FORCEINLINE_FUNCTION CapillarySlot capillarySlotBegin(const P& pt, const PairImage& img, const CapillaryBridge& cap,
+                                                             const HS& hist, real dt, index_t i, index_t j, index_t s) {
+  FastStatus st;
+  CapillarySlot out;
+  const ContactState c = pairStateFast(pt, img, i, j, dt, out.ai, out.aj, st);
+  // The capillary history is the first part of the effects' joined history (CohesionSet), so its
+  // words are the store's first two (read as words: the vectoriser rejects the struct's accessors).
+  static_assert(sizeof(CapillaryBridge::History) == 2 * sizeof(real) && HS::words >= 2, "capillary history layout");
+  const real formed0 = hist.w(s, 0), volume0 = hist.w(s, 1);
+  CapillaryBridge::History hc{formed0, volume0};
+  out.fb = cap.fastBegin(pt.species(i), pt.species(j), c, hc);
+  hist.w(s, 0) = st.ok() ? hc.formed : formed0;
+  hist.w(s, 1) = st.ok() ? hc.volume : volume0;
+  out.fb.alive = st.ok() ? out.fb.alive : real(0);
+  out.failed = st.failed;
+  out.n = c.n;
+  return out;
+}
+
+/// The second half of slot s: the law's fastEnd() and pairSlotEffects()'s write of the slot (a
+/// slot with no cohesive force is left untouched).
+template <class FV>
+KOKKOS_FORCEINLINE_FUNCTION void capillarySlotEnd(const CapillaryBridge& cap, real log_arg, real ell, real alive, int row,
+                                                  real nx, real ny, real nz, real ai, real aj, real log_of_arg,
+                                                  const FV& of, const FV& oti, const FV& otj, index_t s) {
+  CapillarySlot cs;
+  cs.fb = {log_arg, ell, alive, row};
+  cs.n = {nx, ny, nz};
+  cs.ai = ai;
+  cs.aj = aj;
+  const real Fn = cap.fastEnd(cs.fb, log_of_arg);
+  const bool add = !(Fn == real(0));
+  const Vec3 Ft = zero3();
+  const Vec3 nxG = cross(cs.n, Ft);
+  const Vec3 f0 = load3(of, s), ti0 = load3(oti, s), tj0 = load3(otj, s);
+  const Vec3 f1 = f0 + (Ft - Fn * cs.n), ti1 = ti0 + cs.ai * nxG, tj1 = tj0 + cs.aj * nxG;
+  store3(of, s, {add ? f1.x : f0.x, add ? f1.y : f0.y, add ? f1.z : f0.z});
+  store3(oti, s, {add ? ti1.x : ti0.x, add ? ti1.y : ti0.y, add ? ti1.z : ti0.z});
+  store3(otj, s, {add ? tj1.x : tj0.x, add ? tj1.y : tj0.y, add ? tj1.z : tj0.z});
+}
+
+/// pairSlotEffects() for the slots [b, e) of a chunk when capillaryAlone(fx), bit for bit: the
+/// law's branch-free halves (CapillaryBridge::fastBegin, fastEnd) in two `omp simd` loops, and
+/// between them a scalar loop of the logarithms, the one step no vector instruction does as the
+/// scalar code does. A slot whose periodic image the branch-free form gave up on (PairImage) goes
+/// through pairSlotEffects(), after the others. Most listed slots of a wet bed hold a bridge,
+/// so the fast form evaluates every slot instead of testing which to skip.
+template <class P, class MT, class Mem, class IV, class FV>
+KOKKOS_FORCEINLINE_FUNCTION void capillaryChunkFast(const P& pt, const PairImage& img, const Domain& dom, const MT& mt,
+                                                    const EffectPasses<Mem>& fx, real dt, const IV& first,
+                                                    const IV& second, const FV& of, const FV& oti, const FV& otj,
+                                                    index_t b, index_t e) {
+  const CapillaryBridge cap = fx.cohesion.parts.template get<CapillaryBridge>();
+  const auto hist = fx.coh_pairs;
+  const real dt_l = dt;
+  const PairImage img_l = img;
+  // One array per member (arrays of structs do not vectorise).
+  real arg[pair_chunk], ell[pair_chunk], alive[pair_chunk], failed[pair_chunk];
+  real nx[pair_chunk], ny[pair_chunk], nz[pair_chunk], ai[pair_chunk], aj[pair_chunk];
+  int row[pair_chunk];
+  DEM_SIMD
+  for (index_t s = b; s < e; ++s) {
+    const index_t k = s - b;
+    const CapillarySlot c = capillarySlotBegin(pt, img_l, cap, hist, dt_l, first(s), second(s), s);
+    arg[k] = c.fb.log_arg;
+    ell[k] = c.fb.ell;
+    alive[k] = c.fb.alive;
+    row[k] = c.fb.r;
+    failed[k] = c.failed;
+    nx[k] = c.n.x;
+    ny[k] = c.n.y;
+    nz[k] = c.n.z;
+    ai[k] = c.ai;
+    aj[k] = c.aj;
+  }
+  real lg[pair_chunk];
+  for (index_t k = 0; k < e - b; ++k) lg[k] = alive[k] != real(0) ? math::log(arg[k]) : real(0);
+  DEM_SIMD
+  for (index_t s = b; s < e; ++s) {
+    const index_t k = s - b;
+    capillarySlotEnd(cap, arg[k], ell[k], alive[k], row[k], nx[k], ny[k], nz[k], ai[k], aj[k], lg[k], of, oti, otj, s);
+  }
+  for (index_t s = b; s < e; ++s)
+    if (failed[s - b] != real(0))
+      pairSlotEffects(pt, dom, mt, fx, /*rolling=*/false, /*cohesive=*/true, dt, first, second, of, oti, otj, s);
+}
+#endif
+
 }  // namespace dem

@@ -21,15 +21,6 @@
 
 namespace dem {
 
-/// Slots per work item of the pair pass (one `omp simd` loop each).
-constexpr index_t pair_chunk = 64;
-
-#if defined(_OPENMP) || defined(DEM_OPENMP_SIMD)
-#define DEM_SIMD _Pragma("omp simd")
-#else
-#define DEM_SIMD
-#endif
-
 template <class MemSpace>
 struct SlotForces {
   Kokkos::View<real* [3], MemSpace> f;   ///< force on i
@@ -119,6 +110,11 @@ void pairForcesImpl(const Particles<typename Exec::memory_space>& p,
   const PairImage image(dom);
   [[maybe_unused]] const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
   const auto eff = fx;
+  // The capillary bridge alone (the wet shear cells): its branch-free form, per chunk.
+  [[maybe_unused]] bool capillary_fast = false;
+#if !defined(DEM_DRY_ONLY)
+  if constexpr (kEffects && Path == PairPath::Auto) capillary_fast = capillaryAlone(fx);
+#endif
   Kokkos::parallel_for(
       "dem::Forces::pairs", Kokkos::RangePolicy<Exec>(0, n_chunks), KOKKOS_LAMBDA(const index_t chunk) {
         const index_t b = chunk * pair_chunk;
@@ -131,7 +127,8 @@ void pairForcesImpl(const Particles<typename Exec::memory_space>& p,
           // (references into its locals would otherwise become per-lane arrays). Slots where a
           // law gave up (extreme magnitudes, far periodic images: never in a sane run) are
           // re-evaluated by the reference laws from their untouched history, in slot order; the
-          // named cohesive effects (table look-ups, branches) follow per slot, scalar.
+          // named cohesive effects (table look-ups, branches) follow per slot, scalar, except
+          // the capillary bridge alone (capillaryChunkFast, kernels/effects.hpp).
           const real dt_l = dt;
           const PairImage img = image;
           const Model model_l = model;
@@ -146,6 +143,12 @@ void pairForcesImpl(const Particles<typename Exec::memory_space>& p,
           for (index_t s = b; s < e; ++s) pairSlot(pt, dom, mt, model, dt, first, second, h, of, oti, otj, s);
         }
         if constexpr (kEffects) {
+#if !defined(DEM_DRY_ONLY)
+          if (capillary_fast) {
+            capillaryChunkFast(pt, image, dom, mt, eff, dt, first, second, of, oti, otj, b, e);
+            return;
+          }
+#endif
           for (index_t s = b; s < e; ++s)
             pairSlotEffects(pt, dom, mt, eff, rolling, cohesive, dt, first, second, of, oti, otj, s);
         }

@@ -10,6 +10,15 @@
 
 namespace dem {
 
+/// Slots per work item of the pair pass (one `omp simd` loop each).
+constexpr index_t pair_chunk = 64;
+
+#if defined(_OPENMP) || defined(DEM_OPENMP_SIMD)
+#define DEM_SIMD _Pragma("omp simd")
+#else
+#define DEM_SIMD
+#endif
+
 /// Geometry and kinematics of the pair (i, j) as the laws see it, from the minimum-image
 /// separation d = x_j - x_i. `ai`, `aj` are lever arms. Selects, no branches (it serves the
 /// vectorised pair pass as well as the scalar one).

@@ -183,6 +183,8 @@ class Simulation final : public SimulationApi<Exec> {
   long rebuilds() const override { return rebuilds_; }
   /// The cohesive effects this run evaluates (mask 0: none).
   const CohesionSet& cohesion() const override { return coh_; }
+  /// The named effects' per-slot and per-wall history (empty when no named effect keeps one).
+  const EffectHistory<Exec, CohHistory>& cohesionHistory() const { return coh_h_; }
   /// The rolling resistance this run evaluates (kind None: none).
   const RollingSet& rolling() const override { return roll_; }
   /// Conserved liquid: the films (off: empty) and where the liquid is (film, bridges).

@@ -34,16 +34,23 @@
 
 namespace dem {
 
-/// Monotone cubic Hermite lookup on a table of n values f and node slopes d (per unit index),
-/// at the fractional index u in [0, n-1] (clamped).
-KOKKOS_FORCEINLINE_FUNCTION real hermiteLookup(const real* f, const real* d, int n, real u) {
-  if (n < 2) return n == 1 ? f[0] : real(0);
+/// Monotone cubic Hermite interpolation of n >= 2 node values f(k) with node slopes d(k) (per unit
+/// index) at the fractional index u in [0, n-1] (clamped); f and d are callables.
+template <class Fv, class Dv>
+KOKKOS_FORCEINLINE_FUNCTION real hermiteAt(const Fv& f, const Dv& d, int n, real u) {
   u = math::clamp(u, real(0), real(n - 1));
   int k = static_cast<int>(math::floor(u));
   if (k > n - 2) k = n - 2;
   const real s = u - real(k), s2 = s * s, s3 = s2 * s;
-  return (real(2) * s3 - real(3) * s2 + real(1)) * f[k] + (s3 - real(2) * s2 + s) * d[k] +
-         (real(-2) * s3 + real(3) * s2) * f[k + 1] + (s3 - s2) * d[k + 1];
+  return (real(2) * s3 - real(3) * s2 + real(1)) * f(k) + (s3 - real(2) * s2 + s) * d(k) +
+         (real(-2) * s3 + real(3) * s2) * f(k + 1) + (s3 - s2) * d(k + 1);
+}
+
+/// Monotone cubic Hermite lookup on a table of n values f and node slopes d (per unit index),
+/// at the fractional index u in [0, n-1] (clamped).
+KOKKOS_FORCEINLINE_FUNCTION real hermiteLookup(const real* f, const real* d, int n, real u) {
+  if (n < 2) return n == 1 ? f[0] : real(0);
+  return hermiteAt([f](int k) { return f[k]; }, [d](int k) { return d[k]; }, n, u);
 }
 
 struct CapillaryBridge {
@@ -122,6 +129,46 @@ struct CapillaryBridge {
       return {real(0), zero3()};
     }
     return {-bridgeForce(r, ell, math::max(S, real(0))), zero3()};
+  }
+
+  /// force() with the fixed volume, without branches, for the vectorised pair pass: every path is
+  /// computed and the result selected, with the arithmetic force() uses on the path it takes. In
+  /// two halves around the law's one logarithm (no vectorised logarithm is the scalar one bit for
+  /// bit): fastBegin() updates `h` as force() does and returns the argument of the logarithm;
+  /// the caller takes log() of it, and fastEnd() gives force()'s Fn. Conserved liquid has no
+  /// fast form (forceConserved()), nor a table of fewer than two nodes.
+  struct FastBridge {
+    real log_arg;  ///< 1 + t / eps
+    real ell;      ///< the pair's length unit (R*)
+    real alive;    ///< 1 where force() gives a bridge force, else 0
+    int r;         ///< the pair's table row
+  };
+  KOKKOS_FORCEINLINE_FUNCTION FastBridge fastBegin(int si, int sj, const ContactState& c, History& h) const {
+    const int r = row(si, sj);
+    const real ell = c.R_star;
+    const real sc = table(r, 0);
+    const bool valid = (sc > real(0)) & (ell > real(0)) & math::isfinite(c.overlap);
+    const real S = -c.overlap;
+    const bool touching = c.overlap > real(0);
+    const bool alive = valid & (touching | ((h.formed > real(0)) & (S < sc * ell)));
+    h.formed = alive ? (touching ? real(1) : h.formed) : real(0);  // force(): formed, kept, or reset
+    h.volume = alive ? h.volume : real(0);
+    const real sigma = math::clamp(math::max(S, real(0)) / (sc * ell), real(0), real(1));
+    const real t = real(1) - math::sqrt(real(1) - sigma);
+    return {real(1) + t / table(r, 1), ell, alive ? real(1) : real(0), r};
+  }
+  /// force()'s Fn from fastBegin()'s result and log(b.log_arg).
+  KOKKOS_FORCEINLINE_FUNCTION real fastEnd(const FastBridge& b, real log_of_arg) const {
+    const bool alive = b.alive != real(0);
+    const real q = log_of_arg * table(b.r, 2);
+    // The table read through the View, not through a pointer per slot (the vectoriser gathers
+    // from one base only). No bridge: node 0, whatever the argument was, so the look-up stays in.
+    // (No copy of the View either: its reference count is a call the vectoriser cannot take.)
+    const int r = b.r, n = n_nodes;
+    const real F = b.ell * hermiteAt([&](int k) { return table(r, kHeader + k); },
+                                     [&](int k) { return table(r, kHeader + n + k); }, n,
+                                     alive ? q * real(n - 1) : real(0));
+    return alive ? -F : real(0);
   }
 
   /// A bridge of volume h.volume (conserved liquid); see the header.
