@@ -35,11 +35,14 @@ run: configure
 	@cmake --build --preset $(PRESET) -j $(JOBS) --target dem
 	OMP_PROC_BIND=false build/$(PRESET)/dem run $(SCENE) --out $(OUT) --force $(RUN_ARGS)
 
+# The studies' smoke tests (science.*: Python scripts driving the CLI, the suite's longest tests)
+# run in the first suite only: what they check does not depend on the backend, which the Serial
+# suite is there for (as in test-float and test-threads; CI time).
 test: build setup-serial
 	cd build/$(PRESET) && $(TEST_ENV) ctest --output-on-failure -j $(JOBS)
 	@cmake --preset serial -DDEM_ENABLE_BENCH=OFF >/dev/null
 	@cmake --build --preset serial -j $(JOBS)
-	cd build/serial && $(TEST_ENV) ctest --output-on-failure -j $(JOBS)
+	cd build/serial && $(TEST_ENV) ctest --output-on-failure -j $(JOBS) -E '^science\.'
 
 bench: setup
 	@cmake --preset bench >/dev/null
