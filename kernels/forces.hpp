@@ -6,6 +6,7 @@
 // No physics here: the contact law comes from the Model (include/dem/model.hpp).
 #pragma once
 #include <Kokkos_Core.hpp>
+#include <cstdint>
 #include <type_traits>
 
 #include "dem/contact_list.hpp"
@@ -205,11 +206,37 @@ struct GatherTail {
   real escape_fraction = 0;
 };
 
+/// Whether every bit of a history is zero (History{}: a contact at rest, or none yet).
+template <class H>
+KOKKOS_FORCEINLINE_FUNCTION bool historyAtRest(const H& h) {
+  if constexpr (std::is_empty_v<H>) {
+    (void)h;
+    return true;
+  } else {
+    using W = std::conditional_t<sizeof(H) % 8 == 0, unsigned long long, unsigned int>;
+    static_assert(sizeof(H) % sizeof(W) == 0, "a history is made of reals");
+    constexpr int nw = int(sizeof(H) / sizeof(W));
+    W w[nw];
+    __builtin_memcpy(w, static_cast<const void*>(&h), sizeof(H));
+    W any = 0;
+    for (int k = 0; k < nw; ++k) any |= w[k];
+    return any == 0;
+  }
+}
+
 /// Pass 2: gather slot forces, add wall contacts and gravity, write p.f and p.t; then what `tail`
 /// asks for. Returns the first particle the guard rejects, or -1 (also without a guard).
 /// With `record_walls` (a uniform branch, off on ordinary steps) the wall loads of particle i are
 /// also written to row i of `wall_load` (n x wall_load_columns * walls.count(), wall k at
 /// columns 4k..4k+3): no sums here, the host adds the rows in particle-id order.
+/// `wall_live` (optional, >= p.n x walls.count(); Model::rest_out_of_contact models only): 0 where
+/// the wall history of (i, k) is known to be at rest. The gather keeps it so and skips such a wall
+/// while i does not touch it: the laws would give no force and leave the history as it is, so
+/// neither is read nor written (the wall histories were ~1/3 of a settled bed's gather bytes).
+/// Exact: the skipped terms are zeros, and a sum that started at +0 never holds -0, so adding a
+/// zero changes no bit (tests/test_wall_skip.cpp). 1 = not known: the wall is evaluated. A
+/// recorded step writes +0 for a skipped wall's load (the law's zeros may be -0; every reader adds
+/// the rows to a sum that starts at +0, where the sign of a zero changes nothing).
 template <bool kEffects, class Exec, class Model>
 index_t gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
                   const ContactList<typename Exec::memory_space>& cl,
@@ -219,7 +246,7 @@ index_t gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
                   const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
                   const Kokkos::View<real**, typename Exec::memory_space>& wall_load,
                   const bool record_walls, const EffectPasses<typename Exec::memory_space>& fx,
-                  const GatherTail& tail) {
+                  const GatherTail& tail, const Kokkos::View<std::uint8_t**, typename Exec::memory_space>& wall_live) {
   const auto pt = p;
   const GatherTail tl = tail;
   const real half_dt = real(0.5) * dt;  // as kick()
@@ -229,6 +256,9 @@ index_t gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
   const auto mt = mat;
   const auto wh = wall_hist;
   const int nw = walls.count();
+  const auto live = wall_live;
+  [[maybe_unused]] const bool track = Model::rest_out_of_contact && nw > 0 && index_t(live.extent(0)) >= p.n &&
+                                      int(live.extent(1)) >= nw;
   [[maybe_unused]] const bool cohesive = fx.cohesion.any(), rolling = fx.rolling.any();
   const auto eff = fx;
   index_t bad = p.n;
@@ -252,9 +282,18 @@ index_t gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
         [[maybe_unused]] const bool wall_cohesive =
             kEffects && cohesive && eff.cohesion.range(PairInfo{si, mt.wall(), r, real(0)}) > real(0);
         bool walls_ok = true;
+        // Walls at rest may be skipped (`wall_live` above) where nothing but the laws acts there.
+        [[maybe_unused]] const bool may_skip = track && (!kEffects || (!rolling && !wall_cohesive));
         for (int k = 0; k < nw; ++k) {
           const WallContact wc = walls.contact(k, xi, r);
           walls_ok = walls_ok & notThroughWall(wc.overlap, r, tl.escape_fraction);
+          if constexpr (Model::rest_out_of_contact) {
+            if (may_skip && !(wc.overlap > real(0)) && live(i, k) == 0) {
+              if (record_walls)  // the laws' zeros; the host and bodyLoads add the rows to sums from +0
+                for (int d = 0; d < wall_load_columns; ++d) wl(i, wall_load_columns * k + d) = real(0);
+              continue;
+            }
+          }
           real a;
           const ContactState c = wallState(wc, r, m, v, w, dt, a);
           typename Model::History hs;
@@ -262,6 +301,9 @@ index_t gatherForcesImpl(const Particles<typename Exec::memory_space>& p,
           const PairInfo pair{si, mt.wall(), r, real(0)};
           const ContactForce cf = model.evaluate(mt(si, mt.wall()), c, pair, hs);
           if constexpr (Model::has_history) wh(i, k) = hs;
+          if constexpr (Model::rest_out_of_contact) {
+            if (track) live(i, k) = (wc.overlap > real(0)) | !historyAtRest(hs) ? 1 : 0;
+          }
           F += cf.Ft - cf.Fn * c.n;
           T += a * cross(c.n, cf.Ft);
           Vec3 Fw = cf.Fn * c.n - cf.Ft;  // the particle's force on the wall
@@ -320,14 +362,15 @@ index_t gatherForces(const Particles<typename Exec::memory_space>& p,
                   const Kokkos::View<typename Model::History**, typename Exec::memory_space>& wall_hist,
                   const Kokkos::View<real**, typename Exec::memory_space>& wall_load = {},
                   const bool record_walls = false, const EffectPasses<typename Exec::memory_space>& fx = {},
-                  const GatherTail& tail = {}) {
+                  const GatherTail& tail = {},
+                  const Kokkos::View<std::uint8_t**, typename Exec::memory_space>& wall_live = {}) {
 #if !defined(DEM_DRY_ONLY)
   if (fx.cohesion.any() || fx.rolling.any())
     return gatherForcesImpl<true, Exec>(p, cl, sf, walls, mat, model, gravity, dt, wall_hist, wall_load, record_walls,
-                                        fx, tail);
+                                        fx, tail, wall_live);
 #endif
   return gatherForcesImpl<false, Exec>(p, cl, sf, walls, mat, model, gravity, dt, wall_hist, wall_load, record_walls,
-                                       fx, tail);
+                                       fx, tail, wall_live);
 }
 
 }  // namespace dem

@@ -9,6 +9,7 @@
 #include <Kokkos_Core.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -73,6 +74,10 @@ struct SimulationParams {
   /// second kick and the per-particle guard inside the force gather (GatherTail). Off: the
   /// separate passes, for the tests that show the identity and to measure the fusion.
   bool fuse_particle_passes = true;
+  /// The gather skips a wall a particle does not touch while its history there is at rest
+  /// (kernels/forces.hpp `wall_live`), bitwise the same as evaluating it. Off: every wall for
+  /// every particle, for the test that shows the identity and to measure the skip.
+  bool skip_resting_walls = true;
   BodyParams bodies{};                ///< rigid bodies (shear cell); none by default
 };
 
@@ -175,6 +180,8 @@ class Simulation final : public SimulationApi<Exec> {
   const SlotForces<mem>& slotForces() const override { return slot_forces_; }
   const HistoryStore<History, mem>& history() const { return hist_; }
   const View<History**>& wallHistory() const { return wall_hist_; }
+  /// The gather's per (particle, wall) flags: 0 = history at rest there (kernels/forces.hpp).
+  const View<std::uint8_t**>& wallLive() const { return wall_live_; }
   WallSet& walls() override { return walls_; }
   const Domain& domain() const override { return dom_; }
   double time() const override { return time_; }
@@ -277,6 +284,9 @@ class Simulation final : public SimulationApi<Exec> {
 
   /// Wrap periodic coordinates, bin, maybe reorder by cell, detect, and carry history over.
   void rebuild(bool force_reorder);
+  /// The wall histories were written or moved outside the gather: every (particle, wall) flag to
+  /// "not known at rest", so the next gather evaluates each wall once and sets them again.
+  void wallHistoriesUnknown(index_t n);
 
   void wrapPositions();
 
@@ -294,6 +304,7 @@ class Simulation final : public SimulationApi<Exec> {
   ContactList<mem> cl_;
   HistoryStore<History, mem> hist_, hist_spare_;
   View<History**> wall_hist_, wall_scratch_;
+  View<std::uint8_t**> wall_live_;  ///< the gather's "wall history not known to be at rest" flags
   EffectHistory<Exec, CohHistory> coh_h_{"history/cohesion"};
   EffectHistory<Exec, typename RollingSet::History> roll_h_{"history/rolling"};
   LiquidFilms<Exec> liquid_;

@@ -150,6 +150,7 @@ void Simulation<Exec, ModelT>::restore(const Checkpoint& c) {
   const auto& wb = need(c.bytes, "walls");
   if (wb.size() != sizeof(WallSet)) throw std::runtime_error("checkpoint walls do not match this build");
   std::memcpy(static_cast<void*>(&walls_), wb.data(), sizeof(WallSet));
+  wallHistoriesUnknown(n);
   if (has_bodies_) {
     lid_.unpack(need(c.f64, "bodies/lid"));
   }

@@ -40,6 +40,7 @@ Simulation<Exec, ModelT>::Simulation(const InitialState& init, const Domain& dom
   if (det_.range > 0) det_.setPairRanges(pairRanges(init, n_species), n_species);
   wall_hist_ = View<History**>("dem::History::walls", Model::has_history ? n : 0,
                                Model::has_history ? walls_.count() : 0);
+  wallHistoriesUnknown(n);
   coh_h_.init(coh_.keepsHistory(), n, walls_.count());
   roll_h_.init(roll_.keepsHistory(), n, walls_.count());
   liquid_.init(coh_, init.liquid, n);
@@ -165,7 +166,7 @@ index_t Simulation<Exec, ModelT>::computeForces(bool record_walls, bool fuse_tai
   clock_.lap(exec_, Phase::PairPass);
   const GatherTail tail{fuse_tail, fuse_tail && prm_.guards, dom_, real(prm_.escape_fraction)};
   const index_t bad = gatherForces<Exec>(own(), cl_, slot_forces_, walls_, mat_, model_, prm_.gravity, real(prm_.dt),
-                                         wall_hist_, wall_load_, record_walls, fx, tail);
+                                         wall_hist_, wall_load_, record_walls, fx, tail, wall_live_);
   clock_.lap(exec_, Phase::Gather);
   liquid_.exchange(p_, cl_, coh_h_);
   clock_.lap(exec_, Phase::Liquid);
@@ -239,6 +240,18 @@ double Simulation<Exec, ModelT>::interactionRange(const InitialState& init, int 
 }
 
 template <class Exec, class ModelT>
+void Simulation<Exec, ModelT>::wallHistoriesUnknown(index_t n) {
+  if (!(Model::rest_out_of_contact && prm_.skip_resting_walls && walls_.count() > 0)) {
+    wall_live_ = View<std::uint8_t**>();
+    return;
+  }
+  if (index_t(wall_live_.extent(0)) != n || int(wall_live_.extent(1)) != walls_.count())
+    wall_live_ = View<std::uint8_t**>(Kokkos::view_alloc("dem::History::walls_live", Kokkos::WithoutInitializing), n,
+                                      walls_.count());
+  Kokkos::deep_copy(exec_, wall_live_, std::uint8_t(1));
+}
+
+template <class Exec, class ModelT>
 void Simulation<Exec, ModelT>::rebuild(bool force_reorder) {
   wrapPositions();
   clock_.lap(exec_, Phase::Detection);
@@ -249,6 +262,7 @@ void Simulation<Exec, ModelT>::rebuild(bool force_reorder) {
     det_.buildCells(p_, dom_, 1.0);
     reo_.reorder(det_.cells, p_);
     remapWallHistory<Exec>(wall_hist_, reo_.perm, p_.n, wall_scratch_);
+    wallHistoriesUnknown(p_.n);
     coh_h_.reordered(reo_.perm, p_.n);
     roll_h_.reordered(reo_.perm, p_.n);
     liquid_.reordered(reo_.perm, p_.n);

@@ -211,6 +211,12 @@ struct Model {
   /// Models whose normal and tangential laws both have a branch-free form run the vectorised
   /// pair pass (cohesion parts, if any, are added per slot after it: evaluateCohesion).
   static constexpr bool has_fast_path = HasFastNormal<Normal>::value && HasFastTangential<Tangential>::value;
+  /// Out of contact (overlap <= 0) and from a history at rest (History{}: every bit zero), the
+  /// normal and tangential laws give no force and leave the history at rest: true of the laws
+  /// that do not act beyond contact (no range(); include/dem/law_contract.hpp), checked for every
+  /// model in tests/test_model_space.cpp. The gather then skips a wall a particle does not touch
+  /// while its history there is at rest (kernels/forces.hpp).
+  static constexpr bool rest_out_of_contact = !HasRange<Normal>::value;
   static_assert(std::is_trivially_copyable_v<History>, "contact history must be trivially copyable");
   static_assert(std::is_trivially_copyable_v<Normal> && std::is_trivially_copyable_v<Tangential>,
                 "contact laws must be trivially copyable value types (captured by kernels)");
