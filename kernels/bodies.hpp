@@ -69,11 +69,13 @@ void bodyLoads(const Particles<typename Exec::memory_space>& p, const BodyMotion
   const index_t n = p.n;
   Kokkos::parallel_for(
       "dem::Bodies::sum", Kokkos::RangePolicy<Exec>(0, 1), KOKKOS_LAMBDA(const index_t) {
-        for (int c = 0; c < body_load_extra + 3 * ne; ++c) {
-          double s = 0;
-          for (index_t g = 0; g < n; ++g) s += sc(g, c);
-          o(c) = s;
-        }
+        // Every column summed in id order, all columns in one pass over the rows (a pass per
+        // column read the whole table 6-12 times: 20-25 ns per particle-step of a shear cell).
+        const int nc = body_load_extra + 3 * ne;
+        double s[body_load_extra + 3 * max_extra] = {};
+        for (index_t g = 0; g < n; ++g)
+          for (int c = 0; c < nc; ++c) s[c] += sc(g, c);
+        for (int c = 0; c < nc; ++c) o(c) = s[c];
       });
 }
 

@@ -9,10 +9,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "dem/laws/hertz.hpp"
 #include "dem/laws/mindlin.hpp"
+#include "kernels/bodies.hpp"
 #include "simulation.hpp"
 
 namespace t_shear_cell_lid {  // one namespace per file: the tests compile in unity batches
@@ -245,6 +247,62 @@ TEST(ShearCellLid, MovesStreamwiseAtItsSpeedAndRestartsBitwise) {
   EXPECT_DOUBLE_EQ(a.bodyState().lid_vx, 0.05);  // shearing after shear_start
   // The ramp: after 4 ms the full load acts.
   EXPECT_DOUBLE_EQ(a.bodyState().lid_load, kLidMass * kG);
+}
+
+TEST(ShearCellLid, BodyLoadsAreEachColumnSummedInIdOrder) {
+  // kernels/bodies.hpp bodyLoads against the plain sum it promises: for each column, the rows of
+  // the particles taken in id order (storage order shuffled), from +0, one addition at a time.
+  // Values of mixed signs and magnitudes, so that any other order rounds differently.
+  using Exec = Kokkos::Serial;
+  const index_t n = 257;
+  Particles<Exec::memory_space> p(n);
+  const int n_walls = 4, fixed_plane = 0, lid_plane = 1, extra[2] = {2, 3};
+  Kokkos::View<real**, Exec::memory_space> wl("wl", n, wall_load_columns * n_walls);
+  unsigned long long state = 12345;
+  const auto next = [&] {  // a fixed pseudo-random sequence in (-1, 1) x 10^(-3..3)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    const double u = double(state >> 11) / 9007199254740992.0;
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return (2 * u - 1) * std::pow(10.0, double(int(state >> 61)) - 3);
+  };
+  for (index_t i = 0; i < n; ++i) {
+    p.gid(i) = dem::gid_t((i * 101) % n);  // 101 and 257 coprime: a permutation
+    p.species(i) = int(i % 3);        // 0 free, 1 fixed body, 2 lid
+    p.mass(i) = real(1e-3 * (1 + i % 5));
+    for (int d = 0; d < 3; ++d) p.f(i, d) = real(next());
+    for (int c = 0; c < wall_load_columns * n_walls; ++c) wl(i, c) = real(next());
+  }
+  BodyMotion b;
+  b.n_species = 3;
+  b.role[0] = kFree;
+  b.role[1] = kFixedBody;
+  b.role[2] = kLidBody;
+  const Vec3 g{real(0), real(-9.81), real(0)};
+  Kokkos::View<double**, Exec::memory_space> scratch;
+  Kokkos::View<double*, Exec::memory_space> out;
+  bodyLoads<Exec>(p, b, wl, fixed_plane, lid_plane, extra, 2, g, scratch, out);
+  ASSERT_EQ(int(out.extent(0)), body_load_extra + 6);
+  // The rows, by id.
+  std::vector<std::vector<double>> rows(size_t(n), std::vector<double>(size_t(body_load_extra + 6), 0.0));
+  for (index_t i = 0; i < n; ++i) {
+    std::vector<double>& r = rows[size_t(p.gid(i))];
+    const int role = b.roleOf(p.species(i));
+    if (role != kFree) {
+      const int c = role == kLidBody ? body_load_lid : body_load_fixed;
+      r[size_t(c + 0)] += double(p.f(i, 0) - p.mass(i) * g.x);
+      r[size_t(c + 1)] += double(p.f(i, 1) - p.mass(i) * g.y);
+      r[size_t(c + 2)] += double(p.f(i, 2) - p.mass(i) * g.z);
+    }
+    const int walls[4] = {fixed_plane, lid_plane, extra[0], extra[1]};
+    const int cols[4] = {body_load_fixed, body_load_lid, body_load_extra, body_load_extra + 3};
+    for (int k = 0; k < 4; ++k)
+      for (int d = 0; d < 3; ++d) r[size_t(cols[k] + d)] += double(wl(i, wall_load_columns * walls[k] + d));
+  }
+  for (int c = 0; c < body_load_extra + 6; ++c) {
+    double s = 0;
+    for (index_t gi = 0; gi < n; ++gi) s += rows[size_t(gi)][size_t(c)];
+    EXPECT_EQ(0, std::memcmp(&s, &out(c), sizeof(double))) << "column " << c << ": " << s << " vs " << out(c);
+  }
 }
 
 }  // namespace
