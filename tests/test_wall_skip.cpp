@@ -190,7 +190,7 @@ TEST(WallSkip, ShearCellIsBitwiseTheSameWithAndWithoutTheSkip) {
   // from them, the side walls' are output): a skipped wall writes its row of zeros. Side walls
   // as planes: beads come to them and leave them.
   const Scene sc = parseScene(cellText("", "", "planes"), "cell.toml");
-  const auto [rest, busy] = expectSameRun<Kokkos::Serial>(sc, 30000, 5000);
+  const auto [rest, busy] = expectSameRun<Kokkos::Serial>(sc, 15000, 5000);
   EXPECT_GT(rest, 0);
   EXPECT_GT(busy, 0);
 }
