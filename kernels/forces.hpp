@@ -232,7 +232,7 @@ KOKKOS_FORCEINLINE_FUNCTION bool historyAtRest(const H& h) {
 /// `wall_live` (optional, >= p.n x walls.count(); Model::rest_out_of_contact models only): 0 where
 /// the wall history of (i, k) is known to be at rest. The gather keeps it so and skips such a wall
 /// while i does not touch it: the laws would give no force and leave the history as it is, so
-/// neither is read nor written (the wall histories were ~1/3 of a settled bed's gather bytes).
+/// neither is read nor written (the wet shear cell 7.6c: gather 96 -> 72 ns per particle-step).
 /// Exact: the skipped terms are zeros, and a sum that started at +0 never holds -0, so adding a
 /// zero changes no bit (tests/test_wall_skip.cpp). 1 = not known: the wall is evaluated. A
 /// recorded step writes +0 for a skipped wall's load (the law's zeros may be -0; every reader adds

@@ -24,7 +24,7 @@
 //   and `requires_normal` / `requires_why` when it admits one normal law only.
 //   A normal law without range() and every tangential law it admits, out of contact (overlap
 //   <= 0) from History{}, give no force and leave History{} (Model::rest_out_of_contact: the
-//   gather skips such walls; tests/test_model_space.cpp checks it).
+//   gather skips such walls; tests/test_wall_skip.cpp checks it).
 // A cohesive effect has
 //     ContactForce force(int si, int sj, real Ri, real Rj, const ContactState&, History&) const
 //     real range(int si, int sj, real Ri, real Rj) const    (largest gap at which it acts; 0: none)

@@ -214,7 +214,7 @@ struct Model {
   /// Out of contact (overlap <= 0) and from a history at rest (History{}: every bit zero), the
   /// normal and tangential laws give no force and leave the history at rest: true of the laws
   /// that do not act beyond contact (no range(); include/dem/law_contract.hpp), checked for every
-  /// model in tests/test_model_space.cpp. The gather then skips a wall a particle does not touch
+  /// model in tests/test_wall_skip.cpp. The gather then skips a wall a particle does not touch
   /// while its history there is at rest (kernels/forces.hpp).
   static constexpr bool rest_out_of_contact = !HasRange<Normal>::value;
   static_assert(std::is_trivially_copyable_v<History>, "contact history must be trivially copyable");
