@@ -181,7 +181,7 @@ lid_damping = 20.0
 load_ramp = 0.01
 settle_time = 0.02
 approach_speed = 0.05
-lid_speed = 0.2
+lid_speed = 0.05
 )";
 }
 
