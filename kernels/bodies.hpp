@@ -70,7 +70,8 @@ void bodyLoads(const Particles<typename Exec::memory_space>& p, const BodyMotion
   Kokkos::parallel_for(
       "dem::Bodies::sum", Kokkos::RangePolicy<Exec>(0, 1), KOKKOS_LAMBDA(const index_t) {
         // Every column summed in id order, all columns in one pass over the rows (a pass per
-        // column read the whole table 6-12 times: 20-25 ns per particle-step of a shear cell).
+        // column read the whole table up to 12 times; docs/performance.md: the dry shear cell's
+        // integrate phase 39 -> 34 ns per particle-step).
         const int nc = body_load_extra + 3 * ne;
         double s[body_load_extra + 3 * max_extra] = {};
         for (index_t g = 0; g < n; ++g)
