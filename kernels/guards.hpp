@@ -34,27 +34,35 @@ KOKKOS_FORCEINLINE_FUNCTION bool notThroughWall(real overlap, real r, real escap
   return overlap <= (real(1) + escape_fraction) * r;
 }
 
+/// The per-particle guard of particle i: finite, inside the box, not through a wall.
+template <class P>
+KOKKOS_FORCEINLINE_FUNCTION bool particleOk(const P& pt, index_t i, const Domain& dom, const WallSet& walls,
+                                            real escape_fraction) {
+  const double xi[3] = {pt.x(i, 0), pt.x(i, 1), pt.x(i, 2)};
+  bool ok = finiteAndInBox(xi, load3(pt.v, i), load3(pt.w, i), load3(pt.f, i), load3(pt.t, i), dom);
+  const int nw = walls.count();
+  if (ok && nw > 0) {
+    const real r = pt.radius(i);
+    for (int w = 0; w < nw; ++w) ok = ok && notThroughWall(walls.contact(w, xi, r).overlap, r, escape_fraction);
+  }
+  return ok;
+}
+
 /// First particle (lowest index) with a non-finite x, v, w, f or t, or outside the domain on a
 /// non-periodic axis, or beyond `escape_fraction` of its radius through a wall; -1 if none.
 /// The same test runs fused into the force gather on ordinary steps (kernels/forces.hpp,
-/// GatherTail); this pass serves the steps that cannot fuse it (rigid bodies) and the tests.
+/// GatherTail) and into the bodies' second kick (kernels/integrate.hpp kickBodies); this pass
+/// serves the separate passes and the tests.
 template <class Exec>
 index_t firstBadParticle(const Particles<typename Exec::memory_space>& p, const Domain& dom, const WallSet& walls,
                          real escape_fraction) {
   const auto pt = p;
   const index_t n = p.n;
-  const int nw = walls.count();
   index_t bad = n;
   Kokkos::parallel_reduce(
       "dem::Guards::particles", Kokkos::RangePolicy<Exec>(0, n),
       KOKKOS_LAMBDA(const index_t i, index_t& m) {
-        const double xi[3] = {pt.x(i, 0), pt.x(i, 1), pt.x(i, 2)};
-        bool ok = finiteAndInBox(xi, load3(pt.v, i), load3(pt.w, i), load3(pt.f, i), load3(pt.t, i), dom);
-        if (ok && nw > 0) {
-          const real r = pt.radius(i);
-          for (int w = 0; w < nw; ++w) ok = ok && notThroughWall(walls.contact(w, xi, r).overlap, r, escape_fraction);
-        }
-        if (!ok && i < m) m = i;
+        if (!particleOk(pt, i, dom, walls, escape_fraction) && i < m) m = i;
       },
       Kokkos::Min<index_t>(bad));
   return bad < n ? bad : -1;

@@ -8,6 +8,7 @@
 #include "dem/bodies.hpp"
 #include "dem/particles.hpp"
 #include "kernels/contact_detection.hpp"
+#include "kernels/guards.hpp"
 
 namespace dem {
 
@@ -76,13 +77,25 @@ void kick(const Particles<typename Exec::memory_space>& p, real dt) {
 /// free particles as kickDrift / kick; a body's particles take the body's velocity (0 for the
 /// fixed body, lid_v for the lid) and no spin, and drift with it. Scenes without bodies use
 /// kickDrift and kick and pay nothing for this branch.
+/// With `guard.n` > 0, the per-particle guard (firstBadParticle's test, after the kick) of the
+/// particles i < guard.n in the same pass: the first one it rejects is returned, else -1.
+struct KickGuard {
+  index_t n = 0;  ///< guard the particles below this index (the owned ones); 0: no guard
+  Domain dom{};
+  WallSet walls{};
+  real escape_fraction = 0;
+};
+
 template <class Exec>
-void kickBodies(const Particles<typename Exec::memory_space>& p, real dt, const BodyMotion& bodies, bool drift) {
+index_t kickBodies(const Particles<typename Exec::memory_space>& p, real dt, const BodyMotion& bodies, bool drift,
+                   const KickGuard& guard = {}) {
   const auto pt = p;
   const real h = real(0.5) * dt;
   const BodyMotion b = bodies;
-  Kokkos::parallel_for(
-      "dem::Integrate::kickBodies", Kokkos::RangePolicy<Exec>(0, p.n), KOKKOS_LAMBDA(const index_t i) {
+  const KickGuard g = guard;
+  index_t bad = p.n;
+  Kokkos::parallel_reduce(
+      "dem::Integrate::kickBodies", Kokkos::RangePolicy<Exec>(0, p.n), KOKKOS_LAMBDA(const index_t i, index_t& m) {
         const int role = b.roleOf(pt.species(i));
         if (role == kFree) {
           const real im = real(1) / pt.mass(i), iI = real(1) / pt.inertia(i);
@@ -98,7 +111,10 @@ void kickBodies(const Particles<typename Exec::memory_space>& p, real dt, const 
         }
         if (drift)
           for (int k = 0; k < 3; ++k) pt.x(i, k) += double(dt) * double(pt.v(i, k));
-      });
+        if (i < g.n && i < m && !particleOk(pt, i, g.dom, g.walls, g.escape_fraction)) m = i;
+      },
+      Kokkos::Min<index_t>(bad));
+  return bad < p.n ? bad : -1;
 }
 
 }  // namespace dem

@@ -80,14 +80,17 @@ void Simulation<Exec, ModelT>::step() {
   clock_.lap(exec_, Phase::Detection);
   // Without bodies the second kick and the per-particle guard run inside the gather (one pass
   // over the particles instead of three: SimulationParams::fuse_particle_passes); with bodies the
-  // lid's motion, which the kick needs, comes from the wall loads of the whole gather, so they
-  // stay separate passes.
+  // lid's motion, which the kick needs, comes from the wall loads of the whole gather, so the kick
+  // stays a pass of its own, and the guard runs inside it.
   const bool fuse = prm_.fuse_particle_passes && !has_bodies_;
-  const index_t fused_bad = computeForces(rec, fuse);
+  index_t fused_bad = computeForces(rec, fuse);
+  const bool fuse_body_guard = has_bodies_ && prm_.fuse_particle_passes && prm_.guards;
   if (has_bodies_) {
     lid_.update(p_, wall_load_, walls_, prm_.gravity, time_ + prm_.dt);
     lid_.halfKick(prm_.dt, time_, walls_);
-    kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/false);
+    const KickGuard guard{fuse_body_guard ? own().n : 0, dom_, walls_, real(prm_.escape_fraction)};
+    const index_t body_bad = kickBodies<Exec>(p_, real(prm_.dt), lid_.motion(), /*drift=*/false, guard);
+    if (fuse_body_guard) fused_bad = body_bad;
   } else if (!fuse) {
     kick<Exec>(own(), real(prm_.dt));
   }
@@ -95,7 +98,7 @@ void Simulation<Exec, ModelT>::step() {
   ++step_;
   if (rec) loads_step_ = step_;
   clock_.lap(exec_, Phase::Integrate);
-  checkGuards(fuse, fused_bad);
+  checkGuards(fuse || fuse_body_guard, fused_bad);
   clock_.lap(exec_, Phase::Guards);
   clock_.stop();
 }

@@ -15,8 +15,10 @@
 #include "checkpoint_compare.hpp"
 #include "model_factory.hpp"
 #include "scene.hpp"
+#include "scene/shear_cell_setup.hpp"
 #include "setup_scene.hpp"
 #include "simulation.hpp"
+#include "test_util.hpp"
 #include "timestep.hpp"
 
 namespace t_fused_step {  // one namespace per file: the tests compile in unity batches
@@ -39,9 +41,10 @@ void expectSameRun(const Scene& sc, long steps, long every) {
   SimulationParams on = su.params, off = su.params;
   on.fuse_particle_passes = true;
   off.fuse_particle_passes = false;
-  const int ns = int(sc.species.size());
-  Simulation<Exec, M> a(su.init, su.domain, su.walls, su.materials, ns, on, buildModel<M>(sc), buildCohesion(sc));
-  Simulation<Exec, M> b(su.init, su.domain, su.walls, su.materials, ns, off, buildModel<M>(sc), buildCohesion(sc));
+  const Scene es = sc.kind == SceneKind::ShearCell ? withMoldSpecies(sc) : sc;  // the beads' species
+  const int ns = int(es.species.size());
+  Simulation<Exec, M> a(su.init, su.domain, su.walls, su.materials, ns, on, buildModel<M>(es), buildCohesion(es));
+  Simulation<Exec, M> b(su.init, su.domain, su.walls, su.materials, ns, off, buildModel<M>(es), buildCohesion(es));
   for (long s = 0; s < steps; s += every) {
     a.run(every);
     b.run(every);
@@ -70,6 +73,38 @@ TEST(FusedStep, PeriodicBoxIsBitwiseTheSameAsSeparatePasses) {
   // On the threaded host backend: the guard's and the displacement's reductions across threads.
   expectSameRun<Kokkos::DefaultHostExecutionSpace, HM>(loadScene(kScenes + "box_bed_example.toml", {"box.steps=400"}),
                                                      400, 100);
+}
+
+TEST(FusedStep, ShearCellIsBitwiseTheSameAsSeparatePasses) {
+  // Rigid bodies (the floor's and the lid's beads): the guard inside the bodies' second kick.
+  expectSameRun<Kokkos::Serial>(parseScene(dem::test::smallShearCell("", "", "planes"), "cell.toml"), 3000, 500);
+}
+
+TEST(FusedStep, ShearCellGuardStopsTheSameStepWithTheSameMessage) {
+  // A bed particle shot down at 100 m/s goes through the floor's beads and plane within a step or
+  // two; the guard in the bodies' kick must stop the run where the separate pass does, and say the
+  // same.
+  const Scene sc = parseScene(dem::test::smallShearCell("", "", "planes"), "cell.toml");
+  SceneSetup su = setupScene(sc);
+  const int shot = su.shear.n_bed / 2;  // a free bed particle
+  su.init.v[size_t(3 * shot + 1)] = -100.0;
+  const Scene es = withMoldSpecies(sc);
+  const auto message = [&](bool fuse) -> std::string {
+    SimulationParams prm = su.params;
+    prm.fuse_particle_passes = fuse;
+    Simulation<Kokkos::Serial, TM> sim(su.init, su.domain, su.walls, su.materials, int(es.species.size()), prm,
+                                       buildModel<TM>(es), buildCohesion(es));
+    try {
+      sim.run(2000);
+    } catch (const GuardError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string fused = message(true);
+  ASSERT_FALSE(fused.empty()) << "the shot particle was not caught";
+  EXPECT_NE(fused.find("particle id " + std::to_string(shot)), std::string::npos) << fused;
+  EXPECT_EQ(fused, message(false));
 }
 
 /// The guard's message of a run that must fail within `steps`, fused or not ("" if none).

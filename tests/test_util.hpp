@@ -45,4 +45,53 @@ inline CmdResult runDem(const std::string& args, const std::string& log) {
   return {WEXITSTATUS(st), ss.str()};
 }
 
+/// A small binary shear cell (radii 1 and 0.6 mm, 10 x 10 mm, a 4 mm bed, the lid at 0.05 m/s)
+/// with `sides` = "planes" or "periodic"; `species_extra` goes into both species, `extra`
+/// after [model] (e.g. a cohesion list and its table).
+inline std::string smallShearCell(const std::string& species_extra, const std::string& extra,
+                                  const std::string& sides) {
+  const std::string species = R"(
+density = 2500.0
+youngs_modulus = 1.0e7
+poisson_ratio = 0.25
+friction = 0.3
+yield_stress = 3.9e5
+fraction = 0.5
+)" + species_extra;
+  return R"(kind = "shear_cell"
+[run]
+dt_fraction = 0.2
+duration = 1.0
+max_impact_speed = 0.5
+[[species]]
+name = "large"
+radius = 1.0e-3
+)" + species + R"(
+[[species]]
+name = "small"
+radius = 0.6e-3
+)" + species + R"(
+[wall]
+youngs_modulus = 1.0e7
+poisson_ratio = 0.25
+friction = 0.5
+[model]
+normal = "thornton"
+tangential = "mindlin"
+)" + extra + R"(
+[shear_cell]
+length = 0.01
+width = 0.01
+side_walls = ")" + sides + R"("
+initial = "mixed"
+bed_height = 0.004
+lid_mass_per_area = 149.0
+lid_damping = 20.0
+load_ramp = 0.01
+settle_time = 0.02
+approach_speed = 0.05
+lid_speed = 0.05
+)";
+}
+
 }  // namespace dem::test

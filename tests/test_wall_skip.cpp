@@ -19,6 +19,7 @@
 #include "scene/shear_cell_setup.hpp"
 #include "setup_scene.hpp"
 #include "simulation.hpp"
+#include "test_util.hpp"
 
 namespace t_wall_skip {  // one namespace per file: the tests compile in unity batches
 
@@ -30,6 +31,7 @@ const std::string kScenes = std::string(DEM_SOURCE_DIR) + "/scenes/";
 
 using dem::test::firstDifference;
 using dem::test::saved;
+using dem::test::smallShearCell;
 
 TEST(WallSkip, OutOfContactFromRestEveryModelWithoutRangeGivesNothingAndStaysAtRest) {
   // A wall contact (R* = r) out of contact or just touching, moving and spinning, from History{}.
@@ -139,57 +141,11 @@ TEST(WallSkip, DrumIsBitwiseTheSameWithAndWithoutTheSkip) {
   EXPECT_GT(busy, 0) << "no particle on the wall at the end";
 }
 
-/// A small shear cell: 10 x 10 mm, periodic sides, a 4 mm bed of 1 mm beads under a moving lid.
-std::string cellText(const std::string& species_extra, const std::string& extra, const std::string& sides) {
-  const std::string species = R"(
-density = 2500.0
-youngs_modulus = 1.0e7
-poisson_ratio = 0.25
-friction = 0.3
-yield_stress = 3.9e5
-fraction = 0.5
-)" + species_extra;
-  return R"(kind = "shear_cell"
-[run]
-dt_fraction = 0.2
-duration = 1.0
-max_impact_speed = 0.5
-[[species]]
-name = "large"
-radius = 1.0e-3
-)" + species + R"(
-[[species]]
-name = "small"
-radius = 0.6e-3
-)" + species + R"(
-[wall]
-youngs_modulus = 1.0e7
-poisson_ratio = 0.25
-friction = 0.5
-[model]
-normal = "thornton"
-tangential = "mindlin"
-)" + extra + R"(
-[shear_cell]
-length = 0.01
-width = 0.01
-side_walls = ")" + sides + R"("
-initial = "mixed"
-bed_height = 0.004
-lid_mass_per_area = 149.0
-lid_damping = 20.0
-load_ramp = 0.01
-settle_time = 0.02
-approach_speed = 0.05
-lid_speed = 0.05
-)";
-}
-
 TEST(WallSkip, ShearCellIsBitwiseTheSameWithAndWithoutTheSkip) {
   // The lid's plane moves and the wall loads are recorded every step (the lid's motion is made
   // from them, the side walls' are output): a skipped wall writes its row of zeros. Side walls
   // as planes: beads come to them and leave them.
-  const Scene sc = parseScene(cellText("", "", "planes"), "cell.toml");
+  const Scene sc = parseScene(smallShearCell("", "", "planes"), "cell.toml");
   const auto [rest, busy] = expectSameRun<Kokkos::Serial>(sc, 15000, 5000);
   EXPECT_GT(rest, 0);
   EXPECT_GT(busy, 0);
@@ -198,7 +154,7 @@ TEST(WallSkip, ShearCellIsBitwiseTheSameWithAndWithoutTheSkip) {
 TEST(WallSkip, WetShearCellWithDryWallsIsBitwiseTheSame) {
   // Capillary bridges between the beads, none to the walls (wet = false there): the gather's
   // effects branch, where a particle's walls may be skipped when only the laws act at them.
-  std::string text = cellText("wet = true\ncontact_angle_deg = 30.0\n",
+  std::string text = smallShearCell("wet = true\ncontact_angle_deg = 30.0\n",
                               "cohesion = [\"capillary\"]\n[capillary]\nsurface_tension = 0.063\n"
                               "bridge_volume_fraction = 1.0e-3\n",
                               "periodic");
